@@ -1,0 +1,23 @@
+# All third-party code comes from Debian packages (scripts/install-deps.sh) and is
+# linked through imported targets only.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)                        # Eigen3::Eigen
+find_package(SUNDIALS 6 REQUIRED)                                  # SUNDIALS::cvode_shared, ...
+find_package(fmt CONFIG REQUIRED)                                  # fmt::fmt
+
+if(HSGSIM_BUILD_APP)
+  set(HDF5_PREFER_PARALLEL OFF)
+  find_package(HDF5 REQUIRED COMPONENTS C CXX)                     # HDF5::HDF5 (serial)
+  find_package(CLI11 CONFIG REQUIRED)                              # CLI11::CLI11
+  find_package(tomlplusplus CONFIG REQUIRED)                       # tomlplusplus::tomlplusplus
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)            # plots (matplotlib, h5py)
+endif()
+
+if(HSGSIM_BUILD_TESTS)
+  find_package(GTest CONFIG REQUIRED)                              # GTest::gtest_main
+endif()
+if(HSGSIM_BUILD_BENCHMARKS)
+  find_package(benchmark CONFIG REQUIRED)                          # benchmark::benchmark
+endif()
+
+# METIS (compartments/metis method, a later issue) and VTK (cfd/compartments I/O) are
+# installed by scripts/install-deps.sh; they are found here once a module links them.

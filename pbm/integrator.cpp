@@ -1,0 +1,196 @@
+#include "pbm/integrator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+#include <cvode/cvode.h>
+#include <cvode/cvode_ls.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_spgmr.h>
+#include <fmt/format.h>
+
+namespace hsgsim::pbm {
+
+struct CvodeIntegrator::Impl {
+  OdeProblem* problem = nullptr;
+  SUNContext ctx = nullptr;
+  N_Vector y = nullptr, atol = nullptr, constraints = nullptr;
+  SUNLinearSolver ls = nullptr;
+  void* mem = nullptr;
+  std::string pending;      // exception text from a callback
+  std::string cvode_msg;    // CVODE's last error message
+  std::vector<double> breaks;  // breakpoints after t0, ascending
+  double t0 = 0.0;
+  IntegratorStats base;     // counters before the last CVodeReInit
+
+  ~Impl() {
+    if (mem) CVodeFree(&mem);
+    if (ls) SUNLinSolFree(ls);
+    if (constraints) N_VDestroy(constraints);
+    if (atol) N_VDestroy(atol);
+    if (y) N_VDestroy(y);
+    if (ctx) SUNContext_Free(&ctx);
+  }
+
+  static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* ud) {
+    auto* self = static_cast<Impl*>(ud);
+    try {
+      const auto n = static_cast<std::size_t>(N_VGetLength(y));
+      double* out = N_VGetArrayPointer(ydot);
+      self->problem->rhs(t, N_VGetArrayPointer(y), out);
+      for (std::size_t i = 0; i < n; ++i)
+        if (!std::isfinite(out[i])) return 1;  // recoverable: CVODE retries with a smaller step
+      return 0;
+    } catch (const std::exception& e) {
+      self->pending = e.what();
+    } catch (...) {
+      self->pending = "unknown exception in the right-hand side";
+    }
+    return -1;
+  }
+  static int psetup(sunrealtype t, N_Vector y, N_Vector, sunbooleantype, sunbooleantype* jcur, sunrealtype gamma,
+                    void* ud) {
+    auto* self = static_cast<Impl*>(ud);
+    try {
+      *jcur = SUNTRUE;
+      return self->problem->precondition_setup(t, N_VGetArrayPointer(y), gamma) ? 0 : 1;
+    } catch (const std::exception& e) {
+      self->pending = e.what();
+    } catch (...) {
+      self->pending = "unknown exception in the preconditioner setup";
+    }
+    return -1;
+  }
+  static int psolve(sunrealtype, N_Vector, N_Vector, N_Vector r, N_Vector z, sunrealtype, sunrealtype, int, void* ud) {
+    auto* self = static_cast<Impl*>(ud);
+    try {
+      self->problem->precondition_solve(N_VGetArrayPointer(r), N_VGetArrayPointer(z));
+      return 0;
+    } catch (const std::exception& e) {
+      self->pending = e.what();
+    } catch (...) {
+      self->pending = "unknown exception in the preconditioner solve";
+    }
+    return -1;
+  }
+  static void error_handler(int, const char* module, const char* function, char* msg, void* ud) {
+    auto* self = static_cast<Impl*>(ud);
+    self->cvode_msg = fmt::format("{}:{}: {}", module ? module : "", function ? function : "", msg ? msg : "");
+  }
+
+  void check(int flag, const char* call) const {
+    if (flag < 0) {
+      char* name = CVodeGetReturnFlagName(flag);
+      const std::string n = name ? name : "?";
+      std::free(name);
+      throw std::runtime_error(fmt::format("CVODE setup failed: {} returned {} ({}){}", call, flag, n,
+                                           cvode_msg.empty() ? "" : ": " + cvode_msg));
+    }
+  }
+};
+
+CvodeIntegrator::CvodeIntegrator(OdeProblem& problem, double t0, std::span<const double> y0, const IntegratorOptions& opt)
+    : impl_(std::make_unique<Impl>()), t_(t0) {
+  Impl& m = *impl_;
+  m.problem = &problem;
+  const auto n = static_cast<sunindextype>(problem.size());
+  if (y0.size() != problem.size() || opt.atol.size() != problem.size())
+    throw std::invalid_argument(fmt::format("integrator: state has {} entries, atol {}, the problem {}", y0.size(),
+                                            opt.atol.size(), problem.size()));
+#if SUNDIALS_VERSION_MAJOR >= 7
+  if (SUNContext_Create(SUN_COMM_NULL, &m.ctx) != 0) throw std::runtime_error("SUNContext_Create failed");
+#else
+  if (SUNContext_Create(nullptr, &m.ctx) != 0) throw std::runtime_error("SUNContext_Create failed");
+#endif
+  m.y = N_VNew_Serial(n, m.ctx);
+  m.atol = N_VNew_Serial(n, m.ctx);
+  if (!m.y || !m.atol) throw std::runtime_error("N_VNew_Serial failed");
+  std::copy(y0.begin(), y0.end(), N_VGetArrayPointer(m.y));
+  std::copy(opt.atol.begin(), opt.atol.end(), N_VGetArrayPointer(m.atol));
+
+  m.mem = CVodeCreate(CV_BDF, m.ctx);
+  if (!m.mem) throw std::runtime_error("CVodeCreate failed");
+  m.check(CVodeSetErrHandlerFn(m.mem, &Impl::error_handler, &m), "CVodeSetErrHandlerFn");
+  m.check(CVodeInit(m.mem, &Impl::rhs, t0, m.y), "CVodeInit");
+  m.check(CVodeSetUserData(m.mem, &m), "CVodeSetUserData");
+  m.check(CVodeSVtolerances(m.mem, opt.rtol, m.atol), "CVodeSVtolerances");
+  m.ls = SUNLinSol_SPGMR(m.y, SUN_PREC_LEFT, opt.krylov_dim, m.ctx);
+  if (!m.ls) throw std::runtime_error("SUNLinSol_SPGMR failed");
+  m.check(CVodeSetLinearSolver(m.mem, m.ls, nullptr), "CVodeSetLinearSolver");
+  m.check(CVodeSetPreconditioner(m.mem, &Impl::psetup, &Impl::psolve), "CVodeSetPreconditioner");
+  m.check(CVodeSetMaxNumSteps(m.mem, opt.max_steps), "CVodeSetMaxNumSteps");
+  if (opt.max_step > 0.0) m.check(CVodeSetMaxStep(m.mem, opt.max_step), "CVodeSetMaxStep");
+  if (opt.nonnegative) {
+    m.constraints = N_VNew_Serial(n, m.ctx);
+    const auto c = problem.nonnegative();
+    std::copy(c.begin(), c.end(), N_VGetArrayPointer(m.constraints));
+    m.check(CVodeSetConstraints(m.mem, m.constraints), "CVodeSetConstraints");
+  }
+  if (opt.eps_lin > 0.0) m.check(CVodeSetEpsLin(m.mem, opt.eps_lin), "CVodeSetEpsLin");
+  m.t0 = t0;
+  for (double b : problem.breakpoints())
+    if (b > t0) m.breaks.push_back(b);
+}
+
+CvodeIntegrator::~CvodeIntegrator() = default;
+
+std::span<const double> CvodeIntegrator::state() const {
+  return {N_VGetArrayPointer(impl_->y), static_cast<std::size_t>(N_VGetLength(impl_->y))};
+}
+
+void CvodeIntegrator::advance(double tout) {
+  Impl& m = *impl_;
+  while (t_ < tout) {
+    // CVODE may step past tout and interpolate, but never past the next breakpoint
+    double next_break = 1e300;
+    for (double b : m.breaks)
+      if (b > t_) { next_break = b; break; }
+    m.check(CVodeSetStopTime(m.mem, next_break), "CVodeSetStopTime");
+    double seg_start = m.t0;
+    for (double b : m.breaks)
+      if (b <= t_) seg_start = b;
+    m.problem->begin_segment(seg_start, next_break >= 1e300 ? HUGE_VAL : next_break);
+    const double target = std::min(tout, next_break);
+    sunrealtype t = t_;
+    m.pending.clear();
+    m.cvode_msg.clear();
+    const int flag = CVode(m.mem, target, m.y, &t, CV_NORMAL);
+    if (flag < 0) {
+      t_ = t;
+      char* name = CVodeGetReturnFlagName(flag);
+      const std::string n = name ? name : "?";
+      std::free(name);
+      std::string why = !m.pending.empty() ? m.pending : m.cvode_msg;
+      throw SolverError(fmt::format("CVODE failed at t = {:.6g} s: {} ({}){}", t, n, flag, why.empty() ? "" : ": " + why), t);
+    }
+    t_ = target;
+    if (target == next_break) {  // the right-hand side jumps here: restart the BDF history
+      const IntegratorStats s = stats();
+      m.base = s;
+      m.check(CVodeReInit(m.mem, t_, m.y), "CVodeReInit");
+    }
+  }
+}
+
+IntegratorStats CvodeIntegrator::stats() const {
+  IntegratorStats s;
+  void* mem = impl_->mem;
+  const IntegratorStats& b = impl_->base;
+  CVodeGetNumSteps(mem, &s.steps);
+  CVodeGetNumRhsEvals(mem, &s.rhs_evals);
+  CVodeGetNumLinRhsEvals(mem, &s.lin_rhs_evals);
+  CVodeGetNumLinIters(mem, &s.lin_iters);
+  CVodeGetNumPrecEvals(mem, &s.prec_setups);
+  CVodeGetNumPrecSolves(mem, &s.prec_solves);
+  CVodeGetNumErrTestFails(mem, &s.err_test_fails);
+  CVodeGetNumNonlinSolvConvFails(mem, &s.nonlin_conv_fails);
+  CVodeGetNumLinConvFails(mem, &s.lin_conv_fails);
+  s.steps += b.steps; s.rhs_evals += b.rhs_evals; s.lin_rhs_evals += b.lin_rhs_evals; s.lin_iters += b.lin_iters;
+  s.prec_setups += b.prec_setups; s.prec_solves += b.prec_solves; s.err_test_fails += b.err_test_fails;
+  s.nonlin_conv_fails += b.nonlin_conv_fails; s.lin_conv_fails += b.lin_conv_fails;
+  return s;
+}
+
+}  // namespace hsgsim::pbm

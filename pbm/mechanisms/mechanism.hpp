@@ -1,0 +1,29 @@
+#pragma once
+//! \file pbm/mechanisms/mechanism.hpp
+//! A rate process of the population balance. Each mechanism adds its contribution to
+//! dN/dt; a case computes only the mechanisms it names (ARCHITECTURE: "model only what a
+//! scene requires").
+
+#include <string>
+#include <vector>
+
+#include "pbm/state.hpp"
+
+namespace hsgsim::pbm {
+
+class Mechanism {
+ public:
+  virtual ~Mechanism() = default;
+  [[nodiscard]] virtual std::string name() const = 0;
+  //! Adds this mechanism's rates to dydt (layout: pbm::Layout). t is a time inside the
+  //! current integration segment (pbm::Model::begin_segment): rates are piecewise constant
+  //! in time between breakpoints.
+  virtual void add_rates(double t, const double* y, double* dydt) const = 0;
+  //! Adds an approximation of the diagonal of d(rates)/dN (number entries only) to diag;
+  //! used by the preconditioner. Default: nothing (the diagonal is zero or negligible).
+  virtual void add_jacobian_diagonal(double /*t*/, const double* /*y*/, double* /*diag*/) const {}
+  //! Times where the rates jump (a nucleation window opening): the integrator stops there.
+  [[nodiscard]] virtual std::vector<double> breakpoints() const { return {}; }
+};
+
+}  // namespace hsgsim::pbm

@@ -1,0 +1,195 @@
+#include "pbm/problem.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "pbm/mechanisms/aggregation.hpp"
+#include "pbm/mechanisms/deposit.hpp"
+
+namespace hsgsim::pbm {
+
+Grid make_grid(const PbmSpec& s) {
+  Axis solid = Axis::geometric(s.solid.min, s.solid.ratio, s.solid.sections, false);
+  Axis liquid = s.liquid.sections > 0 ? Axis::geometric(s.liquid.min, s.liquid.ratio, s.liquid.sections, true) : Axis::none();
+  return Grid(std::move(solid), std::move(liquid));
+}
+
+std::unique_ptr<Model> make_model(const PbmSpec& s) {
+  auto model = std::make_unique<Model>(make_grid(s), s.network);
+  const int K = s.network.size();
+  if (s.aggregation) {
+    if (static_cast<int>(s.aggregation->scale.size()) != K)
+      throw std::invalid_argument(fmt::format("aggregation: {} kernel scales for {} compartments", s.aggregation->scale.size(), K));
+    const auto kernel = make_kernel(s.aggregation->kernel, s.material);
+    model->add(std::make_unique<Aggregation>(model->grid(), *kernel, s.aggregation->scale));
+  }
+  for (const auto& g : s.growth) model->add(std::make_unique<Growth>(model->grid(), g));
+  for (const auto& n : s.nucleation) model->add(std::make_unique<Nucleation>(model->grid(), n));
+  return model;
+}
+
+namespace {
+double phi(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
+
+// Number and first moment of a normalised 1D density on [a, b).
+struct Piece { double number, mass; };
+Piece exponential_piece(double a, double b, double mean) {
+  const double ea = std::exp(-a / mean);
+  const double eb = std::isfinite(b) ? std::exp(-b / mean) : 0.0;
+  const double mb = std::isfinite(b) ? (b + mean) * eb : 0.0;
+  return {ea - eb, (a + mean) * ea - mb};
+}
+Piece lognormal_piece(double a, double b, double median, double sigma_g) {
+  const double mu = std::log(median), s = std::log(sigma_g);
+  auto F = [&](double x, double shift) {
+    if (x <= 0.0) return 0.0;
+    if (!std::isfinite(x)) return 1.0;
+    return phi((std::log(x) - mu - shift) / s);
+  };
+  const double mean = std::exp(mu + 0.5 * s * s);
+  return {F(b, 0.0) - F(a, 0.0), mean * (F(b, s * s) - F(a, s * s))};
+}
+
+// Adds granules (number, solid, liquid per m^3) lying in cell (i, j) or beyond the grid.
+void place(const Grid& g, const Layout& L, int k, double n, double x, double y, double* state) {
+  if (!(n > 0.0)) return;
+  const int i = g.solid().locate(x / n), j = g.liquid().locate(y / n);
+  if (i >= g.ns() || j >= g.nl()) {
+    state[L.out(k, kOutNumber)] += n;
+    state[L.out(k, kOutSolid)] += x;
+    state[L.out(k, kOutLiquid)] += y;
+    return;
+  }
+  deposit(g, L, i, j, k, n, x, y, state);
+}
+}  // namespace
+
+std::vector<double> initial_state(const PbmSpec& s, const Model& m) {
+  const Grid& g = m.grid();
+  const Layout& L = m.layout();
+  std::vector<double> y(L.size(), 0.0);
+  const InitialSpec& in = s.initial;
+  if (!(in.number >= 0.0) || !std::isfinite(in.number))
+    throw std::invalid_argument(fmt::format("initial number = {} 1/m3; allowed: finite and >= 0", in.number));
+  const double inf = std::numeric_limits<double>::infinity();
+  const bool two_d = g.two_dimensional();
+  // solid edges plus an extra [last edge, inf) piece booked outside; the part of the
+  // distribution below the first edge is not represented
+  std::vector<double> se = g.solid().edges();
+  se.push_back(inf);
+  std::vector<double> le = two_d ? g.liquid().edges() : std::vector<double>{0.0};
+  if (two_d) le.push_back(inf);
+  const int nsx = static_cast<int>(se.size()) - 1;
+  const int nly = two_d ? static_cast<int>(le.size()) - 1 : 1;
+
+  for (int k = 0; k < L.K; ++k) {
+    switch (in.shape) {
+      case InitialShape::exponential: {
+        if (in.number == 0.0) break;
+        if (!(in.solid_mass > 0.0)) throw std::invalid_argument("initial solid_mass must be > 0 for an exponential distribution");
+        if (two_d && !(in.liquid_mass > 0.0))
+          throw std::invalid_argument("initial liquid_mass must be > 0 for a 2D exponential distribution (use monodisperse or table for dry granules)");
+        for (int i = 0; i < nsx; ++i) {
+          const Piece px = exponential_piece(se[static_cast<std::size_t>(i)], se[static_cast<std::size_t>(i) + 1], in.solid_mass);
+          for (int j = 0; j < nly; ++j) {
+            Piece py{1.0, 0.0};
+            if (two_d) py = exponential_piece(le[static_cast<std::size_t>(j)], le[static_cast<std::size_t>(j) + 1], in.liquid_mass);
+            const double n = in.number * px.number * py.number;
+            place(g, L, k, n, in.number * px.mass * py.number, in.number * px.number * py.mass, y.data());
+          }
+        }
+        break;
+      }
+      case InitialShape::lognormal: {
+        if (in.number == 0.0) break;
+        if (!(in.solid_mass > 0.0)) throw std::invalid_argument("initial solid_mass must be > 0 for a lognormal distribution");
+        if (!(in.sigma_g > 1.0)) throw std::invalid_argument(fmt::format("initial sigma_g = {}; allowed: > 1", in.sigma_g));
+        const double ratio = two_d ? in.liquid_mass / in.solid_mass : 0.0;
+        for (int i = 0; i < nsx; ++i) {
+          const Piece p = lognormal_piece(se[static_cast<std::size_t>(i)], se[static_cast<std::size_t>(i) + 1], in.solid_mass, in.sigma_g);
+          place(g, L, k, in.number * p.number, in.number * p.mass, in.number * p.mass * ratio, y.data());
+        }
+        break;
+      }
+      case InitialShape::monodisperse:
+        if (in.number > 0.0 && !(in.solid_mass > 0.0)) throw std::invalid_argument("initial solid_mass must be > 0");
+        place(g, L, k, in.number, in.number * in.solid_mass, in.number * (two_d ? in.liquid_mass : 0.0), y.data());
+        break;
+      case InitialShape::table:
+        for (const auto& r : in.rows) {
+          if (!(r.number >= 0.0) || !(r.solid_mass > 0.0) || !(r.liquid_mass >= 0.0))
+            throw std::invalid_argument(fmt::format("initial table row ({}, {}, {}): masses must be > 0 (solid), >= 0 (liquid) and number >= 0",
+                                                    r.solid_mass, r.liquid_mass, r.number));
+          place(g, L, k, r.number, r.number * r.solid_mass, r.number * (two_d ? r.liquid_mass : 0.0), y.data());
+        }
+        break;
+    }
+  }
+  for (double& v : y) v = std::max(v, 0.0);  // -0.0 from cancellation only
+  return y;
+}
+
+double reference_number(const PbmSpec& s, const std::vector<double>& y0, const Model& m) {
+  double ref = 0.0;
+  const Layout& L = m.layout();
+  for (int k = 0; k < L.K; ++k) {
+    double n = 0.0;
+    for (int c = 0; c < L.cells; ++c) n += y0[L.n(c, k)];
+    ref = std::max(ref, n);
+  }
+  for (const auto& nu : s.nucleation) {
+    const double dur = std::min(nu.end, s.t_end) - nu.start;
+    if (dur > 0.0) ref = std::max(ref, nu.rate * dur);
+  }
+  return ref > 0.0 ? ref : 1.0;
+}
+
+PbmResult integrate(const PbmSpec& s, Model& model, const Observer& observe) {
+  if (!(s.t_end > 0.0) || !std::isfinite(s.t_end))
+    throw std::invalid_argument(fmt::format("end time = {} s; allowed: finite and > 0", s.t_end));
+  if (s.outputs < 2) throw std::invalid_argument(fmt::format("outputs = {}; allowed: >= 2 (0 and the end time)", s.outputs));
+  PbmResult r;
+  std::vector<double> y0 = initial_state(s, model);
+  const double nref = reference_number(s, y0, model);
+  r.atol = s.atol ? *s.atol : 1e-10 * nref;
+  const Grid& g = model.grid();
+  const Layout& L = model.layout();
+  // absolute tolerances: numbers, and the outside masses scaled by the grid's largest pivots
+  IntegratorOptions opt;
+  opt.rtol = s.rtol;
+  opt.eps_lin = s.eps_lin;
+  opt.nonnegative = s.constraints;
+  opt.max_steps = s.max_steps;
+  opt.atol.assign(L.size(), r.atol);
+  for (int k = 0; k < L.K; ++k) {
+    opt.atol[L.out(k, kOutSolid)] = r.atol * g.solid().virtual_pivot();
+    opt.atol[L.out(k, kOutLiquid)] = r.atol * std::max(g.liquid().virtual_pivot(), g.solid().virtual_pivot() * 1e-3);
+  }
+  r.time.push_back(0.0);
+  r.state.push_back(y0);
+  if (observe && !observe(0.0, r.stats)) return r;
+  CvodeIntegrator cv(model, 0.0, y0, opt);
+  for (int o = 1; o < s.outputs; ++o) {
+    const double t = s.t_end * o / (s.outputs - 1);
+    try {
+      cv.advance(t);
+    } catch (const SolverError& e) {
+      r.failed = true;
+      r.failure = e.what();
+      r.failure_time = cv.time();
+      r.last_good.assign(cv.state().begin(), cv.state().end());
+      r.stats = cv.stats();
+      return r;
+    }
+    r.time.push_back(t);
+    r.state.emplace_back(cv.state().begin(), cv.state().end());
+    r.stats = cv.stats();
+    if (observe && !observe(t, r.stats)) break;
+  }
+  return r;
+}
+
+}  // namespace hsgsim::pbm
