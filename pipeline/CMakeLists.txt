@@ -1,0 +1,18 @@
+# The default case is compiled in: hsgsim run with no CASE runs it.
+file(READ ${PROJECT_SOURCE_DIR}/cases/granulation_3zone.toml HSGSIM_DEFAULT_CASE)
+configure_file(default_case.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/pipeline/default_case.hpp @ONLY)
+
+add_library(hsgsim_pipeline
+  case/units.cpp case/schema.cpp case/case.cpp
+  io/h5.cpp io/network_h5.cpp io/pbm_output.cpp
+  run/pbm_case.cpp run/run_pbm.cpp
+  report/progress.cpp)
+target_include_directories(hsgsim_pipeline PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_compile_definitions(hsgsim_pipeline PRIVATE HSGSIM_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
+target_link_libraries(hsgsim_pipeline
+  PUBLIC hsgsim_pbm tomlplusplus::tomlplusplus fmt::fmt HDF5::HDF5
+  PRIVATE hsgsim_warnings)
+
+add_executable(hsgsim main.cpp)
+target_compile_definitions(hsgsim PRIVATE HSGSIM_VERSION="${PROJECT_VERSION}")
+target_link_libraries(hsgsim PRIVATE hsgsim_pipeline CLI11::CLI11 hsgsim_warnings)

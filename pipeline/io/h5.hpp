@@ -1,0 +1,17 @@
+#pragma once
+//! \file pipeline/io/h5.hpp
+//! Small helpers over the HDF5 C++ API for the writers and readers.
+#include <string>
+#include <vector>
+
+#include <H5Cpp.h>
+
+namespace hsgsim::pipeline::h5 {
+
+void write(H5::Group& g, const std::string& name, const std::vector<double>& data, const std::vector<hsize_t>& dims,
+           const std::string& unit = "");
+void write_strings(H5::Group& g, const std::string& name, const std::vector<std::string>& data);
+void attribute(H5::H5Object& o, const std::string& name, const std::string& value);
+std::vector<double> read(const H5::Group& g, const std::string& name, std::vector<hsize_t>* dims = nullptr);
+
+}  // namespace hsgsim::pipeline::h5

@@ -1,0 +1,100 @@
+#include "pipeline/io/pbm_output.hpp"
+
+#include <fstream>
+
+#include <fmt/format.h>
+
+#include "pbm/summary.hpp"
+#include "pipeline/io/h5.hpp"
+
+namespace hsgsim::pipeline {
+
+void write_pbm_h5(const std::string& file, const pbm::PbmSpec& s, const pbm::Model& m, const pbm::PbmResult& r,
+                  const PbmOutputInfo& info) {
+  H5::Exception::dontPrint();
+  const auto& g = m.grid();
+  const auto& L = m.layout();
+  const auto T = static_cast<hsize_t>(r.time.size());
+  const auto K = static_cast<hsize_t>(L.K);
+  const auto ns = static_cast<hsize_t>(g.ns()), nl = static_cast<hsize_t>(g.nl());
+  try {
+    H5::H5File f(file, H5F_ACC_TRUNC);
+    H5::Group root = f.openGroup("/");
+    h5::attribute(root, "case", info.case_text);
+    h5::attribute(root, "case_source", info.case_source);
+    h5::attribute(root, "status", info.status);
+    h5::attribute(root, "beta0_convention", info.beta0_convention);
+    h5::attribute(root, "mechanisms", fmt::format("{}", fmt::join(m.mechanism_names(), ", ")));
+    h5::attribute(root, "number_convention", "number concentration per grid cell (section), granules per m3 of compartment");
+    h5::write(root, "time", r.time, {T}, "s");
+    H5::Group grid = f.createGroup("grid");
+    h5::write(grid, "solid_mass_edges", g.solid().edges(), {ns + 1}, "kg");
+    h5::write(grid, "solid_mass_pivots", g.solid().pivots(), {ns}, "kg");
+    h5::write(grid, "liquid_mass_edges", g.two_dimensional() ? g.liquid().edges() : std::vector<double>{0.0, 0.0},
+              {g.two_dimensional() ? nl + 1 : 2}, "kg");
+    h5::write(grid, "liquid_mass_pivots", g.liquid().pivots(), {nl}, "kg");
+    std::vector<double> dia;
+    for (int c = 0; c < g.cells(); ++c) dia.push_back(pbm::granule_diameter(g.xs(c), g.yl(c), s.material));
+    h5::write(grid, "diameter", dia, {ns, nl}, "m");
+    // /number: T x K x Ns x Nl
+    std::vector<double> num;
+    num.reserve(T * K * ns * nl);
+    for (const auto& y : r.state)
+      for (int k = 0; k < L.K; ++k)
+        for (int c = 0; c < L.cells; ++c) num.push_back(y[L.n(c, k)]);
+    h5::write(root, "number", num, {T, K, ns, nl}, "1/m3");
+    H5::Group mom = f.createGroup("moments");
+    for (const auto& [a, b] : pbm::kMomentOrders) {
+      std::vector<double> v;
+      for (const auto& y : r.state)
+        for (int k = 0; k < L.K; ++k) v.push_back(pbm::moment(g, L, y.data(), k, a, b));
+      h5::write(mom, fmt::format("M{}{}", a, b), v, {T, K}, a + b == 0 ? "1/m3" : fmt::format("kg{}/m3", a + b == 1 ? "" : std::to_string(a + b)));
+    }
+    H5::Group sum = f.createGroup("summary");
+    std::vector<double> d10, d50, d90, ms, ml, mo, no, nn;
+    double ymin = 0.0;
+    for (const auto& y : r.state) {
+      const auto vs = pbm::summarise(g, L, m.volume(), s.material, y.data());
+      d10.push_back(vs.d10); d50.push_back(vs.d50); d90.push_back(vs.d90);
+      ms.push_back(vs.solid_mass); ml.push_back(vs.liquid_mass); mo.push_back(vs.outside_solid + vs.outside_liquid);
+      no.push_back(vs.outside_number); nn.push_back(vs.number);
+      for (double v : y) ymin = std::min(ymin, v);
+    }
+    h5::write(sum, "d10", d10, {T}, "m");
+    h5::write(sum, "d50", d50, {T}, "m");
+    h5::write(sum, "d90", d90, {T}, "m");
+    h5::write(sum, "total_solid_mass", ms, {T}, "kg");
+    h5::write(sum, "total_liquid_mass", ml, {T}, "kg");
+    h5::write(sum, "mass_outside_grid", mo, {T}, "kg");
+    h5::write(sum, "number_outside_grid", no, {T}, "1");
+    h5::write(sum, "total_number", nn, {T}, "1");
+    h5::attribute(sum, "percentiles", "mass-based, equivalent sphere diameter of volume (m_s/rho_s + m_l/rho_l)/(1 - porosity)");
+    H5::Group comp = f.createGroup("compartments");
+    h5::write_strings(comp, "name", s.network.name);
+    h5::write(comp, "volume", m.volume(), {K}, "m3");
+    h5::write(comp, "Q", s.network.Q, {K, K}, "m3/s");
+    if (s.aggregation) h5::write(comp, "kernel_scale", s.aggregation->scale, {K}, "");
+    H5::Group solver = f.createGroup("solver");
+    h5::write(solver, "steps", {static_cast<double>(r.stats.steps)}, {1});
+    h5::write(solver, "rhs_evaluations", {static_cast<double>(r.stats.rhs_evals + r.stats.lin_rhs_evals)}, {1});
+    h5::write(solver, "min_number", {ymin}, {1}, "1/m3");
+    h5::write(solver, "atol", {r.atol}, {1}, "1/m3");
+    h5::attribute(solver, "note", "min_number: the most negative section value reached; CVODE accepts down to -0.1 atol");
+  } catch (const H5::Exception& e) {
+    throw std::runtime_error(fmt::format("{}: HDF5 write failed: {}", file, e.getDetailMsg()));
+  }
+}
+
+void write_summary_csv(const std::string& file, const pbm::PbmSpec& s, const pbm::Model& m, const pbm::PbmResult& r) {
+  std::ofstream out(file);
+  if (!out) throw std::runtime_error(fmt::format("{}: cannot write", file));
+  out << "time_s,d10_m,d50_m,d90_m,total_number_1,total_solid_mass_kg,total_liquid_mass_kg,mass_outside_grid_kg\n";
+  for (std::size_t o = 0; o < r.time.size(); ++o) {
+    const auto vs = pbm::summarise(m.grid(), m.layout(), m.volume(), s.material, r.state[o].data());
+    out << fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", r.time[o], vs.d10, vs.d50, vs.d90, vs.number,
+                       vs.solid_mass, vs.liquid_mass, vs.outside_solid + vs.outside_liquid);
+  }
+  if (!out) throw std::runtime_error(fmt::format("{}: write failed", file));
+}
+
+}  // namespace hsgsim::pipeline

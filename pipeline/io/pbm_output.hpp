@@ -1,0 +1,42 @@
+#pragma once
+//! \file pipeline/io/pbm_output.hpp
+//! Writes DIR/pbm.h5 and DIR/summary.csv (layout: docs/outputs.md). Every file is written
+//! under a temporary name and renamed when complete.
+#include <string>
+
+#include "pbm/problem.hpp"
+
+namespace hsgsim::pipeline {
+
+struct PbmOutputInfo {
+  std::string case_text, case_source, beta0_convention;
+  std::string status = "complete";  //!< or "failed: ..."
+};
+
+//! Writes `file` (an .h5 path) from the result's output states.
+void write_pbm_h5(const std::string& file, const pbm::PbmSpec& s, const pbm::Model& m, const pbm::PbmResult& r,
+                  const PbmOutputInfo& info);
+void write_summary_csv(const std::string& file, const pbm::PbmSpec& s, const pbm::Model& m, const pbm::PbmResult& r);
+
+//! Writes to path + ".tmp" through `write`, then renames onto path.
+template <class F>
+void write_atomically(const std::string& path, F&& write);
+
+}  // namespace hsgsim::pipeline
+
+#include <cstdio>
+#include <filesystem>
+namespace hsgsim::pipeline {
+template <class F>
+void write_atomically(const std::string& path, F&& write) {
+  const std::string tmp = path + ".tmp";
+  try {
+    write(tmp);
+  } catch (...) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw;
+  }
+  std::filesystem::rename(tmp, path);
+}
+}  // namespace hsgsim::pipeline

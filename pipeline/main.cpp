@@ -1,0 +1,77 @@
+//! hsgsim: the command line. Exit codes: 0 ok, 1 internal error, 2 bad input, 3 a
+//! numerical failure (the last good state is written).
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "pbm/integrator.hpp"
+#include "pipeline/case/case.hpp"
+#include "pipeline/case/schema.hpp"
+#include "pipeline/run/run_pbm.hpp"
+
+#ifndef HSGSIM_VERSION
+#define HSGSIM_VERSION "0.0.0"
+#endif
+
+using namespace hsgsim::pipeline;
+
+int main(int argc, char** argv) {
+  CLI::App app{"hsgsim: granule growth in high-shear granulators (CFD -> compartments -> population balance)"};
+  app.set_version_flag("--version", std::string("hsgsim ") + HSGSIM_VERSION);
+  app.require_subcommand(1);
+  RunOptions opt;
+  std::vector<std::string> sets;
+  app.add_option("--set", sets, "Override a case key: --set pbm.time.end=\"2 min\" (repeatable)")->type_name("KEY=VALUE");
+  app.add_flag("-q,--quiet", opt.quiet, "No progress or messages, errors only");
+  app.add_flag("-v,--verbose", opt.verbose, "Log the models, coefficients and solver statistics");
+
+  std::string case_file, out_dir;
+  auto* pbm = app.add_subcommand("pbm", "Run the population balance of a case");
+  pbm->add_option("CASE", case_file, "Case file (TOML)")->required()->check(CLI::ExistingFile);
+  pbm->add_option("--out", out_dir, "Output directory")->required();
+  auto* run = app.add_subcommand("run", "Run the whole chain on a case (no CASE: the built-in default case)");
+  run->add_option("CASE", case_file, "Case file (TOML)")->check(CLI::ExistingFile);
+  run->add_option("--out", out_dir, "Output directory")->required();
+  auto* check = app.add_subcommand("check", "Validate a case file and exit");
+  check->add_option("CASE", case_file, "Case file (TOML)")->required()->check(CLI::ExistingFile);
+  auto* schema_cmd = app.add_subcommand("schema", "Print every case key (type, unit, default, range, doc) as markdown");
+  for (auto* sc : {pbm, run, check, schema_cmd}) {
+    sc->add_option("--set", sets, "Override a case key (repeatable)")->type_name("KEY=VALUE");
+    sc->add_flag("-q,--quiet", opt.quiet, "No progress or messages");
+    sc->add_flag("-v,--verbose", opt.verbose, "Log models, coefficients and solver statistics");
+  }
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  try {
+    if (schema_cmd->parsed()) {
+      std::fputs(schema_markdown().c_str(), stdout);
+      return 0;
+    }
+    const Case c = case_file.empty() ? Case::from_string(default_case_text(), "<built-in default case>", sets)
+                                     : Case::from_file(case_file, sets);
+    if (check->parsed()) {
+      (void)pbm_setup_checked(c);
+      if (!opt.quiet) std::printf("%s: ok\n", c.source().c_str());
+      return 0;
+    }
+    opt.out_dir = out_dir;
+    return run_pbm_case(c, opt);
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "hsgsim: error: %s\n", e.what());
+    return 2;
+  } catch (const hsgsim::pbm::SolverError& e) {
+    std::fprintf(stderr, "hsgsim: numerical failure: %s\n", e.what());
+    return 3;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hsgsim: internal error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,25 @@
+#pragma once
+//! \file pipeline/run/run_pbm.hpp
+//! The population-balance job as a recipe: load_case -> pbm_setup -> make_model ->
+//! integrate -> write_outputs -> plot.
+#include <string>
+
+#include "pipeline/case/case.hpp"
+#include "pipeline/run/pbm_case.hpp"
+
+namespace hsgsim::pipeline {
+
+struct RunOptions {
+  std::string out_dir;
+  bool quiet = false, verbose = false;
+};
+
+//! The built-in default case (cases/granulation_3zone.toml, compiled in).
+const std::string& default_case_text();
+//! pbm_setup plus the physics modules' own checks (grids, mechanisms), as InputError.
+PbmSetup pbm_setup_checked(const Case& c);
+//! Runs and writes DIR/pbm.h5, DIR/summary.csv, DIR/psd.png; returns the exit code
+//! (0, or 3 after a numerical failure, with DIR/pbm.failed.h5 holding the last good state).
+int run_pbm_case(const Case& c, const RunOptions& opt);
+
+}  // namespace hsgsim::pipeline
