@@ -1,5 +1,6 @@
 # The default case is compiled in: hsgsim run with no CASE runs it.
 file(READ ${PROJECT_SOURCE_DIR}/cases/granulation_3zone.toml HSGSIM_DEFAULT_CASE)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cases/granulation_3zone.toml)
 configure_file(default_case.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/pipeline/default_case.hpp @ONLY)
 
 add_library(hsgsim_pipeline

@@ -33,7 +33,7 @@ def main(src, dst):
         m = (np.tensordot(V, n[i], axes=(0, 0)) * mass).ravel()[order]
         dd = d[order]
         # mass per log-diameter bin
-        bins = np.logspace(np.log10(dd[dd > 0].min()), np.log10(dd.max()), 60)
+        bins = np.logspace(np.log10(dd[dd > 0].min()), np.log10(dd.max()), 25)
         h, e = np.histogram(dd, bins=bins, weights=m)
         tot = h.sum()
         if tot > 0:

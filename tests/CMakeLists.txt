@@ -1,2 +1,5 @@
 include(GoogleTest)
 add_subdirectory(pbm)
+if(HSGSIM_BUILD_APP)
+  add_subdirectory(pipeline)
+endif()

@@ -12,7 +12,8 @@ std::string show(const toml::node& n) {
   std::ostringstream os;
   if (const auto* s = n.as_string()) os << '"' << s->get() << '"';
   else if (const auto* a = n.as_array()) os << *a;
-  else if (const auto* t = n.as_table()) os << "{...}" << (t->empty() ? "" : "");
+  else if (n.is_table()) os << "{...}";
+  else if (const auto* d = n.as_floating_point()) os << fmt::format("{:g}", d->get());
   else n.visit([&](const auto& v) { os << v; });
   return os.str();
 }

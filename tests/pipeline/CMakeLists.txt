@@ -1,0 +1,9 @@
+add_executable(test_pipeline test_units.cpp test_case.cpp)
+target_link_libraries(test_pipeline PRIVATE hsgsim_pipeline GTest::gtest_main)
+gtest_discover_tests(test_pipeline DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit;pipeline")
+
+# End to end: the default case through the command line, and its exit codes.
+add_test(NAME cli.run_default COMMAND hsgsim run --out ${CMAKE_CURRENT_BINARY_DIR}/run_default -q)
+set_tests_properties(cli.run_default PROPERTIES LABELS "e2e")
+add_test(NAME cli.bad_case_exits_2 COMMAND ${CMAKE_COMMAND} -DHSGSIM=$<TARGET_FILE:hsgsim> -P ${CMAKE_CURRENT_SOURCE_DIR}/exit_code.cmake)
+set_tests_properties(cli.bad_case_exits_2 PROPERTIES LABELS "e2e")
