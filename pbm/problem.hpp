@@ -55,9 +55,9 @@ struct PbmSpec {
   int outputs = 2;                          //!< evenly spaced output times incl. 0 and t_end
   double rtol = 1e-6;
   double eps_lin = 1e-4;                    //!< GMRES tolerance factor (CVODE default: 0.05)
-  //! CVODE's inequality constraints N >= 0. Off by default: CVODE meets them by zeroing
-  //! small negative components, which creates mass; the rates use max(N, 0) instead and
-  //! the smallest value reached is reported.
+  //! CVODE's inequality constraints N >= 0. CVODE meets them by zeroing small negative
+  //! components, which can create mass; the rates use max(N, 0) in any case and the
+  //! smallest value reached is reported.
   bool constraints = true;
   std::optional<double> atol;               //!< [1/m^3]; default 1e-10 * reference number
   long max_steps = 200000;

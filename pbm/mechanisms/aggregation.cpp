@@ -28,6 +28,7 @@ Aggregation::Aggregation(const Grid& grid, const Kernel& kernel, std::vector<dou
   // Pair -> target table, grouped by target cell (counting sort).
   std::vector<int> target;
   std::vector<int> pa, pb;
+  std::vector<double> pw;
   std::vector<int> count(static_cast<std::size_t>(n) + 1, 0);
   for (int a = 0; a < n; ++a)
     for (int b = a; b < n; ++b) {
@@ -47,6 +48,7 @@ Aggregation::Aggregation(const Grid& grid, const Kernel& kernel, std::vector<dou
       const int c = grid_.cell(i, j);
       pa.push_back(a);
       pb.push_back(b);
+      pw.push_back(w);
       target.push_back(c);
       ++count[static_cast<std::size_t>(c) + 1];
     }
@@ -63,7 +65,7 @@ Aggregation::Aggregation(const Grid& grid, const Kernel& kernel, std::vector<dou
     const auto q = static_cast<std::size_t>(fill[static_cast<std::size_t>(target[p])]++);
     a_[q] = pa[p];
     b_[q] = pb[p];
-    w_[q] = (pa[p] == pb[p] ? 0.5 : 1.0) * shape_(pa[p], pb[p]);
+    w_[q] = pw[p];
     px_[q] = grid_.xs(pa[p]) + grid_.xs(pb[p]);
     py_[q] = grid_.yl(pa[p]) + grid_.yl(pb[p]);
   }

@@ -59,12 +59,7 @@ int Growth::cell_of(int o, int p) const {
   return spec_.axis == GrowthAxis::solid ? grid_.cell(p, o) : grid_.cell(o, p);
 }
 
-std::vector<double> Growth::breakpoints() const {
-  std::vector<double> b;
-  if (spec_.start > 0.0) b.push_back(spec_.start);
-  if (std::isfinite(spec_.end)) b.push_back(spec_.end);
-  return b;
-}
+std::vector<double> Growth::breakpoints() const { return window_breakpoints(spec_.start, spec_.end); }
 
 void Growth::add_rates(double t, const double* y, double* dydt) const {
   if (!active(t)) return;

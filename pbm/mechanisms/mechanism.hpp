@@ -4,12 +4,17 @@
 //! dN/dt; a case computes only the mechanisms it names (ARCHITECTURE: "model only what a
 //! scene requires").
 
+#include <cmath>
 #include <string>
 #include <vector>
 
 #include "pbm/state.hpp"
 
 namespace hsgsim::pbm {
+
+//! The breakpoints of a mechanism active for start <= t < end: start (when after 0) and a
+//! finite end.
+[[nodiscard]] std::vector<double> window_breakpoints(double start, double end);
 
 class Mechanism {
  public:
@@ -25,5 +30,12 @@ class Mechanism {
   //! Times where the rates jump (a nucleation window opening): the integrator stops there.
   [[nodiscard]] virtual std::vector<double> breakpoints() const { return {}; }
 };
+
+inline std::vector<double> window_breakpoints(double start, double end) {
+  std::vector<double> b;
+  if (start > 0.0) b.push_back(start);
+  if (std::isfinite(end)) b.push_back(end);
+  return b;
+}
 
 }  // namespace hsgsim::pbm

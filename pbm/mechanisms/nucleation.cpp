@@ -39,11 +39,6 @@ void Nucleation::add_rates(double t, const double*, double* dydt) const {
   }
 }
 
-std::vector<double> Nucleation::breakpoints() const {
-  std::vector<double> b;
-  if (spec_.start > 0.0) b.push_back(spec_.start);
-  if (std::isfinite(spec_.end)) b.push_back(spec_.end);
-  return b;
-}
+std::vector<double> Nucleation::breakpoints() const { return window_breakpoints(spec_.start, spec_.end); }
 
 }  // namespace hsgsim::pbm

@@ -284,8 +284,7 @@ std::optional<double> Case::quantity_in(const toml::table& t, const std::string&
   return to_quantity(*n, label, unit.empty() && k ? k->unit : unit);
 }
 
-std::optional<double> Case::real_in(const toml::table& t, const std::string& spec_path, const std::string& label) const {
-  (void)label;
+std::optional<double> Case::real_in(const toml::table& t, const std::string& spec_path) const {
   const toml::node* n = t.get(spec_path.substr(spec_path.rfind('.') + 1));
   if (!n) return std::nullopt;
   return n->value<double>();

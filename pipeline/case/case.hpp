@@ -47,7 +47,7 @@ class Case {
   //! Value of a key inside one table of a table array (e.g. pbm.compartments[2].volume).
   [[nodiscard]] std::optional<double> quantity_in(const toml::table& t, const std::string& spec_path, const std::string& label,
                                                   const std::string& unit = "") const;
-  [[nodiscard]] std::optional<double> real_in(const toml::table& t, const std::string& spec_path, const std::string& label) const;
+  [[nodiscard]] std::optional<double> real_in(const toml::table& t, const std::string& spec_path) const;
   //! Converts one node to a quantity of `unit` (its SI spelling); errors name `label`.
   [[nodiscard]] double to_quantity(const toml::node& n, const std::string& label, const std::string& unit) const;
 

@@ -12,20 +12,6 @@ namespace hsgsim::pipeline {
 namespace {
 constexpr double inf = std::numeric_limits<double>::infinity();
 
-KeySpec q(std::string path, std::string unit, std::string dflt, std::optional<double> v, double min, bool min_open,
-          std::string doc, double max = inf) {
-  KeySpec k;
-  k.path = std::move(path);
-  k.type = KeyType::quantity;
-  k.unit = std::move(unit);
-  k.default_text = std::move(dflt);
-  k.default_value = v;
-  k.min = min;
-  k.min_open = min_open;
-  k.max = max;
-  k.doc = std::move(doc);
-  return k;
-}
 KeySpec num(std::string path, KeyType t, std::string dflt, std::optional<double> v, double min, bool min_open, double max,
             bool max_open, std::string doc) {
   KeySpec k;
@@ -38,6 +24,12 @@ KeySpec num(std::string path, KeyType t, std::string dflt, std::optional<double>
   k.max = max;
   k.max_open = max_open;
   k.doc = std::move(doc);
+  return k;
+}
+KeySpec q(std::string path, std::string unit, std::string dflt, std::optional<double> v, double min, bool min_open,
+          std::string doc) {
+  KeySpec k = num(std::move(path), KeyType::quantity, std::move(dflt), v, min, min_open, inf, false, std::move(doc));
+  k.unit = std::move(unit);
   return k;
 }
 KeySpec str(std::string path, std::string dflt, std::vector<std::string> choices, std::string doc) {

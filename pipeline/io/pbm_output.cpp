@@ -4,13 +4,18 @@
 
 #include <fmt/format.h>
 
-#include "pbm/summary.hpp"
 #include "pipeline/io/h5.hpp"
 
 namespace hsgsim::pipeline {
 
+std::vector<pbm::VesselSummary> summarise_outputs(const pbm::PbmSpec& s, const pbm::Model& m, const pbm::PbmResult& r) {
+  std::vector<pbm::VesselSummary> out;
+  for (const auto& y : r.state) out.push_back(pbm::summarise(m.grid(), m.layout(), m.volume(), s.material, y.data()));
+  return out;
+}
+
 void write_pbm_h5(const std::string& file, const pbm::PbmSpec& s, const pbm::Model& m, const pbm::PbmResult& r,
-                  const PbmOutputInfo& info) {
+                  const std::vector<pbm::VesselSummary>& sums, const PbmOutputInfo& info) {
   H5::Exception::dontPrint();
   const auto& g = m.grid();
   const auto& L = m.layout();
@@ -53,12 +58,12 @@ void write_pbm_h5(const std::string& file, const pbm::PbmSpec& s, const pbm::Mod
     H5::Group sum = f.createGroup("summary");
     std::vector<double> d10, d50, d90, ms, ml, mo, no, nn;
     double ymin = 0.0;
-    for (const auto& y : r.state) {
-      const auto vs = pbm::summarise(g, L, m.volume(), s.material, y.data());
+    for (std::size_t o = 0; o < r.state.size(); ++o) {
+      const auto& vs = sums[o];
       d10.push_back(vs.d10); d50.push_back(vs.d50); d90.push_back(vs.d90);
       ms.push_back(vs.solid_mass); ml.push_back(vs.liquid_mass); mo.push_back(vs.outside_solid + vs.outside_liquid);
       no.push_back(vs.outside_number); nn.push_back(vs.number);
-      for (double v : y) ymin = std::min(ymin, v);
+      for (double v : r.state[o]) ymin = std::min(ymin, v);
     }
     h5::write(sum, "d10", d10, {T}, "m");
     h5::write(sum, "d50", d50, {T}, "m");
@@ -85,12 +90,12 @@ void write_pbm_h5(const std::string& file, const pbm::PbmSpec& s, const pbm::Mod
   }
 }
 
-void write_summary_csv(const std::string& file, const pbm::PbmSpec& s, const pbm::Model& m, const pbm::PbmResult& r) {
+void write_summary_csv(const std::string& file, const pbm::PbmResult& r, const std::vector<pbm::VesselSummary>& sums) {
   std::ofstream out(file);
   if (!out) throw std::runtime_error(fmt::format("{}: cannot write", file));
   out << "time_s,d10_m,d50_m,d90_m,total_number_1,total_solid_mass_kg,total_liquid_mass_kg,mass_outside_grid_kg\n";
   for (std::size_t o = 0; o < r.time.size(); ++o) {
-    const auto vs = pbm::summarise(m.grid(), m.layout(), m.volume(), s.material, r.state[o].data());
+    const auto& vs = sums[o];
     out << fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", r.time[o], vs.d10, vs.d50, vs.d90, vs.number,
                        vs.solid_mass, vs.liquid_mass, vs.outside_solid + vs.outside_liquid);
   }

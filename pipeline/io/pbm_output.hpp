@@ -2,9 +2,13 @@
 //! \file pipeline/io/pbm_output.hpp
 //! Writes DIR/pbm.h5 and DIR/summary.csv (layout: docs/outputs.md). Every file is written
 //! under a temporary name and renamed when complete.
+#include <cstdio>
+#include <filesystem>
 #include <string>
+#include <vector>
 
 #include "pbm/problem.hpp"
+#include "pbm/summary.hpp"
 
 namespace hsgsim::pipeline {
 
@@ -13,20 +17,18 @@ struct PbmOutputInfo {
   std::string status = "complete";  //!< or "failed: ..."
 };
 
-//! Writes `file` (an .h5 path) from the result's output states.
+//! The vessel summary of every output state of r, computed once for all writers.
+[[nodiscard]] std::vector<pbm::VesselSummary> summarise_outputs(const pbm::PbmSpec& s, const pbm::Model& m, const pbm::PbmResult& r);
+
+//! Writes `file` (an .h5 path) from the result's output states and their summaries.
 void write_pbm_h5(const std::string& file, const pbm::PbmSpec& s, const pbm::Model& m, const pbm::PbmResult& r,
-                  const PbmOutputInfo& info);
-void write_summary_csv(const std::string& file, const pbm::PbmSpec& s, const pbm::Model& m, const pbm::PbmResult& r);
+                  const std::vector<pbm::VesselSummary>& sums, const PbmOutputInfo& info);
+void write_summary_csv(const std::string& file, const pbm::PbmResult& r, const std::vector<pbm::VesselSummary>& sums);
 
 //! Writes to path + ".tmp" through `write`, then renames onto path.
 template <class F>
 void write_atomically(const std::string& path, F&& write);
 
-}  // namespace hsgsim::pipeline
-
-#include <cstdio>
-#include <filesystem>
-namespace hsgsim::pipeline {
 template <class F>
 void write_atomically(const std::string& path, F&& write) {
   const std::string tmp = path + ".tmp";

@@ -160,9 +160,9 @@ PbmSetup pbm_setup(const Case& c) {
         std::optional<double> b0, alpha, theta;
         if (!tables.empty()) {
           b0 = c.quantity_in(*tables[kk], "pbm.compartments.beta0", label + ".beta0");
-          alpha = c.real_in(*tables[kk], "pbm.compartments.alpha", label + ".alpha");
+          alpha = c.real_in(*tables[kk], "pbm.compartments.alpha");
           theta = c.quantity_in(*tables[kk], "pbm.compartments.theta", label + ".theta");
-        } else if (std::isfinite(s.network.beta0.empty() ? NAN : s.network.beta0[kk])) {
+        } else if (std::isfinite(s.network.beta0[kk])) {
           b0 = s.network.beta0[kk];
         }
         if (b0) {

@@ -6,7 +6,6 @@
 
 #include <fmt/format.h>
 
-#include "pbm/summary.hpp"
 #include "pipeline/default_case.hpp"
 #include "pipeline/io/pbm_output.hpp"
 #include "pipeline/report/progress.hpp"
@@ -60,15 +59,17 @@ int run_pbm_case(const Case& c, const RunOptions& opt) {
     partial.time.push_back(r.failure_time);
     partial.state.push_back(r.last_good);
     info.status = "failed: " + r.failure;
-    write_atomically((dir / "pbm.failed.h5").string(), [&](const std::string& f) { write_pbm_h5(f, s, *model, partial, info); });
+    const auto sums = summarise_outputs(s, *model, partial);
+    write_atomically((dir / "pbm.failed.h5").string(), [&](const std::string& f) { write_pbm_h5(f, s, *model, partial, sums, info); });
     std::fprintf(stderr, "hsgsim: numerical failure: %s\nhsgsim: the outputs up to t = %.6g s and the last good state are in %s\n",
                  r.failure.c_str(), r.failure_time, (dir / "pbm.failed.h5").c_str());
     return 3;
   }
-  write_atomically((dir / "pbm.h5").string(), [&](const std::string& f) { write_pbm_h5(f, s, *model, r, info); });
-  write_atomically((dir / "summary.csv").string(), [&](const std::string& f) { write_summary_csv(f, s, *model, r); });
-  const auto last = pbm::summarise(model->grid(), model->layout(), model->volume(), s.material, r.state.back().data());
-  const auto first = pbm::summarise(model->grid(), model->layout(), model->volume(), s.material, r.state.front().data());
+  const auto sums = summarise_outputs(s, *model, r);
+  write_atomically((dir / "pbm.h5").string(), [&](const std::string& f) { write_pbm_h5(f, s, *model, r, sums, info); });
+  write_atomically((dir / "summary.csv").string(), [&](const std::string& f) { write_summary_csv(f, r, sums); });
+  const auto& last = sums.back();
+  const auto& first = sums.front();
   const double total = last.solid_mass + last.outside_solid;
   if (total > 0 && last.outside_solid > 1e-6 * total)
     std::fprintf(stderr, "hsgsim: warning: %.3g of the solid mass (%.3g kg) has left the grid through its largest section; extend [pbm.grid] solid_mass\n",
