@@ -9,7 +9,9 @@
 
 namespace hsgsim::cfd {
 
-EnergySystem2D assemble_energy(const EnergyAssembly2D& e, SparsityCache* cache) {
+namespace {
+// The triplets of the system into T and its right side into b.
+void energy_triplets(const EnergyAssembly2D& e, SparsityCache::Triplets& T, Eigen::VectorXd& b) {
   if (!e.grid) throw std::invalid_argument("energy: a grid is required");
   const Grid2D& g = *e.grid;
   const int nx = g.nx(), ny = g.ny(), n = g.cells();
@@ -21,10 +23,8 @@ EnergySystem2D assemble_energy(const EnergyAssembly2D& e, SparsityCache* cache) 
   const auto& xf = g.x_edges();
   const auto& yf = g.y_edges();
   const bool axis = g.geometry() == Geometry2D::axisymmetric && xf.front() == 0.0;
-  std::vector<Eigen::Triplet<double>> T;
   T.reserve(static_cast<std::size_t>(9 * n));
-  EnergySystem2D s;
-  s.b = Eigen::Map<const Eigen::VectorXd>(e.rhs.data(), n);
+  b = Eigen::Map<const Eigen::VectorXd>(e.rhs.data(), n);
   for (int c = 0; c < n; ++c) T.emplace_back(c, c, e.diag[static_cast<std::size_t>(c)]);
   auto face = [&](int P, int N, double C, double area, double dist) {
     const double kf = 0.5 * (e.kappa[static_cast<std::size_t>(P)] + e.kappa[static_cast<std::size_t>(N)]) * area / dist;
@@ -51,7 +51,7 @@ EnergySystem2D assemble_energy(const EnergyAssembly2D& e, SparsityCache* cache) 
     auto wall = [&](int c, double area, double dist, double tw) {
       const double k = e.kappa[static_cast<std::size_t>(c)] * area / dist;
       T.emplace_back(c, c, k);
-      s.b(c) += k * tw;
+      b(c) += k * tw;
     };
     for (int j = 0; j < ny; ++j) {
       if (!axis) wall(g.cell(0, j), g.area_x(0, j), g.xc(0) - xf.front(), e.wall_theta(xf.front(), g.yc(j)));
@@ -62,13 +62,22 @@ EnergySystem2D assemble_energy(const EnergyAssembly2D& e, SparsityCache* cache) 
       wall(g.cell(i, ny - 1), g.area_y(i, ny), yf.back() - g.yc(ny - 1), e.wall_theta(g.xc(i), yf.back()));
     }
   }
-  if (cache) {
-    s.A = cache->build(T, n);
-  } else {
-    s.A.resize(n, n);
-    s.A.setFromTriplets(T.begin(), T.end());
-  }
+}
+}  // namespace
+
+EnergySystem2D assemble_energy(const EnergyAssembly2D& e) {
+  SparsityCache::Triplets T;
+  EnergySystem2D s;
+  energy_triplets(e, T, s.b);
+  s.A.resize(s.b.size(), s.b.size());
+  s.A.setFromTriplets(T.begin(), T.end());
   return s;
+}
+
+const SparsityCache::Matrix& assemble_energy(const EnergyAssembly2D& e, SparsityCache& cache, Eigen::VectorXd& b) {
+  SparsityCache::Triplets& T = cache.triplets();
+  energy_triplets(e, T, b);
+  return cache.build(T, b.size());
 }
 
 EnergySolution solve_energy(const EnergyProblem2D& p, double theta_guess) {

@@ -47,8 +47,11 @@ struct EnergySystem2D {
   Eigen::VectorXd b;
 };
 
-//! Throws std::invalid_argument for inconsistent sizes. A cache keeps the pattern between calls.
-[[nodiscard]] EnergySystem2D assemble_energy(const EnergyAssembly2D& e, SparsityCache* cache = nullptr);
+//! Throws std::invalid_argument for inconsistent sizes.
+[[nodiscard]] EnergySystem2D assemble_energy(const EnergyAssembly2D& e);
+//! The same into a cache that keeps the pattern between calls: the matrix is the cache's
+//! (returned, not copied), the right side goes to b.
+const SparsityCache::Matrix& assemble_energy(const EnergyAssembly2D& e, SparsityCache& cache, Eigen::VectorXd& b);
 
 struct EnergyProblem2D {
   const Grid2D* grid = nullptr;

@@ -26,7 +26,8 @@ struct Lin {
 };
 class Operator {
  public:
-  explicit Operator(const MomentumProblem2D& p) : p_(p), g_(*p.grid), nx_(g_.nx()), ny_(g_.ny()) {
+  //! with_terms false: only the boundary velocities (enough to map a solution to the faces)
+  explicit Operator(const MomentumProblem2D& p, bool with_terms = true) : p_(p), g_(*p.grid), nx_(g_.nx()), ny_(g_.ny()) {
     axi_ = g_.geometry() == Geometry2D::axisymmetric;
     nu_ = (nx_ - 1) * ny_;
     nv_ = nx_ * (ny_ - 1);
@@ -42,7 +43,7 @@ class Operator {
       V_[vi(i, 0)] = p_.wall_v(g_.xc(i), yf.front());
       V_[vi(i, ny_)] = p_.wall_v(g_.xc(i), yf.back());
     }
-    precompute();
+    if (with_terms) precompute();
   }
   [[nodiscard]] int unknowns() const { return nu_ + nv_; }
   [[nodiscard]] std::size_t ui(int i, int j) const { return static_cast<std::size_t>(j * (nx_ + 1) + i); }
@@ -365,20 +366,24 @@ void check(const MomentumProblem2D& p) {
 }
 }  // namespace
 
-MomentumSystem assemble_momentum(const MomentumProblem2D& p, SparsityCache* cache) {
+MomentumSystem assemble_momentum(const MomentumProblem2D& p) {
   check(p);
   Operator op(p);
   std::vector<Eigen::Triplet<double>> T;
   T.reserve(static_cast<std::size_t>(op.unknowns()) * 24);
   MomentumSystem s;
   op.linear_rows(T, s.b);
-  if (cache) {
-    s.A = cache->build(T, op.unknowns());
-  } else {
-    s.A.resize(op.unknowns(), op.unknowns());
-    s.A.setFromTriplets(T.begin(), T.end());
-  }
+  s.A.resize(op.unknowns(), op.unknowns());
+  s.A.setFromTriplets(T.begin(), T.end());
   return s;
+}
+
+const SparsityCache::Matrix& assemble_momentum(const MomentumProblem2D& p, SparsityCache& cache, Eigen::VectorXd& b) {
+  check(p);
+  Operator op(p);
+  SparsityCache::Triplets& T = cache.triplets();
+  op.linear_rows(T, b);
+  return cache.build(T, op.unknowns());
 }
 
 MomentumSystem assemble_momentum_by_differences(const MomentumProblem2D& p) {
@@ -434,9 +439,16 @@ MomentumSystem assemble_momentum_by_differences(const MomentumProblem2D& p) {
 }
 
 MomentumSolution momentum_velocities(const MomentumProblem2D& p, const Eigen::VectorXd& x) {
-  Operator op(p);
+  MomentumSolution s;
+  momentum_velocities(p, x, s);
+  return s;
+}
+
+void momentum_velocities(const MomentumProblem2D& p, const Eigen::VectorXd& x, MomentumSolution& out) {
+  Operator op(p, false);
   op.set(x);
-  return {op.u(), op.v()};
+  out.u = op.u();
+  out.v = op.v();
 }
 
 MomentumSolution solve_momentum(const MomentumProblem2D& p) {

@@ -61,15 +61,19 @@ struct MomentumSystem {
   Eigen::VectorXd b;
 };
 
-//! Throws std::invalid_argument for inconsistent sizes or a viscosity that is not > 0. A cache
-//! keeps the pattern between calls (the transient solver's steps).
-[[nodiscard]] MomentumSystem assemble_momentum(const MomentumProblem2D& p, SparsityCache* cache = nullptr);
+//! Throws std::invalid_argument for inconsistent sizes or a viscosity that is not > 0.
+[[nodiscard]] MomentumSystem assemble_momentum(const MomentumProblem2D& p);
+//! The same system into a cache that keeps the pattern between calls (the transient solver's
+//! steps): the matrix is the cache's (returned, not copied), the right side goes to b.
+const SparsityCache::Matrix& assemble_momentum(const MomentumProblem2D& p, SparsityCache& cache, Eigen::VectorXd& b);
 //! The same system from the residual by unit differences (exact: the balance is affine),
 //! coloured 3 x 3 per component: 18 residual evaluations. The reference the direct assembly
 //! above is tested against.
 [[nodiscard]] MomentumSystem assemble_momentum_by_differences(const MomentumProblem2D& p);
 //! The velocities of a solution x of the system, with the boundary values of `p`.
 [[nodiscard]] MomentumSolution momentum_velocities(const MomentumProblem2D& p, const Eigen::VectorXd& x);
+//! The same into `out` (its storage reused).
+void momentum_velocities(const MomentumProblem2D& p, const Eigen::VectorXd& x, MomentumSolution& out);
 
 //! Throws std::invalid_argument for inconsistent sizes or a viscosity that is not > 0.
 [[nodiscard]] MomentumSolution solve_momentum(const MomentumProblem2D& p);

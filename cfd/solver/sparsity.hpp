@@ -3,7 +3,8 @@
 //! Sparse matrices rebuilt every time step on the same pattern: the first build sorts the
 //! triplets (Eigen's setFromTriplets) and records where each triplet lands; later builds with
 //! the same triplet positions (checked, entry by entry) only zero the values and add each
-//! triplet into its slot - no sorting. A different pattern is simply built afresh.
+//! triplet into its slot - no sorting. A different pattern is simply built afresh. The cache
+//! also lends a triplet buffer (triplets()) that keeps its capacity from step to step.
 
 #include <algorithm>
 #include <vector>
@@ -16,9 +17,12 @@ class SparsityCache {
  public:
   using Matrix = Eigen::SparseMatrix<double, Eigen::RowMajor>;
 
-  //! The matrix of the triplets (duplicates summed), n x n.
-  const Matrix& build(const std::vector<Eigen::Triplet<double>>& t, Eigen::Index n) {
-    if (!same_pattern(t, n)) {
+  using Triplets = std::vector<Eigen::Triplet<double>>;
+
+  //! The matrix of the triplets (duplicates summed), n x n, compressed.
+  const Matrix& build(const Triplets& t, Eigen::Index n) {
+    rebuilt_ = !same_pattern(t, n);
+    if (rebuilt_) {
       a_.resize(n, n);
       a_.setFromTriplets(t.begin(), t.end());
       a_.makeCompressed();
@@ -41,6 +45,15 @@ class SparsityCache {
     for (std::size_t k = 0; k < t.size(); ++k) v[slot_[k]] += t[k].value();
     return a_;
   }
+  //! The matrix of the last build.
+  [[nodiscard]] const Matrix& matrix() const { return a_; }
+  //! Whether the last build had a new pattern (sorted afresh).
+  [[nodiscard]] bool rebuilt() const { return rebuilt_; }
+  //! An empty triplet buffer (its capacity kept between calls) to fill and pass to build().
+  Triplets& triplets() {
+    t_.clear();
+    return t_;
+  }
 
  private:
   [[nodiscard]] bool same_pattern(const std::vector<Eigen::Triplet<double>>& t, Eigen::Index n) const {
@@ -51,6 +64,8 @@ class SparsityCache {
   }
   Matrix a_;
   std::vector<int> rows_, cols_, slot_;
+  Triplets t_;
+  bool rebuilt_ = false;
 };
 
 }  // namespace hsgsim::cfd

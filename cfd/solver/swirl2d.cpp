@@ -11,6 +11,12 @@ namespace hsgsim::cfd {
 double swirl_lever(const Grid2D& g, int i) { return g.geometry() == Geometry2D::axisymmetric ? g.xc(i) : 1.0; }
 
 SwirlOperator swirl_viscous(const SwirlProblem2D& p, int offset) {
+  SwirlOperator op;
+  swirl_viscous(p, offset, op, false);
+  return op;
+}
+
+void swirl_viscous(const SwirlProblem2D& p, int offset, SwirlOperator& op, bool append) {
   if (!p.grid || !p.wall_w) throw std::invalid_argument("swirl: grid and wall_w are required");
   const Grid2D& g = *p.grid;
   const int nx = g.nx(), ny = g.ny(), n = g.cells();
@@ -34,10 +40,11 @@ SwirlOperator swirl_viscous(const SwirlProblem2D& p, int offset) {
     const auto& v = p.wall_mu[static_cast<std::size_t>(s)];
     return v.empty() ? mu(c) : v[static_cast<std::size_t>(k)];
   };
-  SwirlOperator op;
   auto& T = op.triplets;
-  T.reserve(static_cast<std::size_t>(5 * n));
-  op.b = Eigen::VectorXd::Zero(n);
+  if (!append) T.clear();
+  T.reserve(T.size() + static_cast<std::size_t>(5 * n));
+  op.b.setZero(n);
+  op.walls.clear();
   auto add = [&](int r, int c, double v) { T.emplace_back(r + offset, c + offset, v); };
   // Each cell's row: sum of face torques (as coefficients of w) = b.
   // r-face between cells a (inside) and c (outside) at radius rf, distance d:
@@ -92,7 +99,6 @@ SwirlOperator swirl_viscous(const SwirlProblem2D& p, int offset) {
     wall_z(Side::south, 0, 0, yf.front(), g.yc(0) - yf.front());
     wall_z(Side::north, ny - 1, ny, yf.back(), yf.back() - g.yc(ny - 1));
   }
-  return op;
 }
 
 SwirlSolution solve_swirl(const SwirlProblem2D& p) {

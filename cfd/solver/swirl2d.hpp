@@ -57,6 +57,9 @@ struct SwirlOperator {
 //! The operator of `p` (mu, wall_w, wall_mu; source unused), rows and columns at offset.
 //! Throws std::invalid_argument for inconsistent sizes or mu not > 0.
 [[nodiscard]] SwirlOperator swirl_viscous(const SwirlProblem2D& p, int offset = 0);
+//! The same into `op`, its storage reused (the transient solver's steps); append: the
+//! triplets are added after those already in op.triplets (b and walls are replaced).
+void swirl_viscous(const SwirlProblem2D& p, int offset, SwirlOperator& op, bool append);
 
 //! The lever arm of a cell's torque row: r_c (axisymmetric) or 1 (Cartesian).
 [[nodiscard]] double swirl_lever(const Grid2D& g, int i);

@@ -7,11 +7,10 @@
 #include <stdexcept>
 
 #include <Eigen/SparseCholesky>
-#include <Eigen/IterativeLinearSolvers>
-#include <Eigen/SparseLU>
 #include <fmt/format.h>
 
 #include "cfd/solver/energy2d.hpp"
+#include "cfd/solver/linear.hpp"
 #include "cfd/solver/momentum2d.hpp"
 #include "cfd/solver/swirl2d.hpp"
 #include "cfd/solver/transport2d.hpp"
@@ -79,95 +78,12 @@ double face_alpha(const Geo& G, const std::vector<double>& a, int dir, int i, in
   return face * mobility(down, amax, band);
 }
 
-// ILU(0) of a sparse matrix in natural order (the structured grid's), on its own pattern: the
-// preconditioner of the BiCGSTAB solves (Eigen's preconditioner interface).
-class Ilu0 {
- public:
-  using Row = Eigen::SparseMatrix<double, Eigen::RowMajor>;
-  Ilu0() = default;
-  template <class M> Ilu0& analyzePattern(const M&) { return *this; }
-  template <class M> Ilu0& compute(const M& m) { return factorize(m); }
-  template <class M> Ilu0& factorize(const M& m) {
-    lu_ = m;  // a row-major copy
-    lu_.makeCompressed();
-    const auto n = lu_.rows();
-    diag_.assign(static_cast<std::size_t>(n), -1);
-    std::vector<int> pos(static_cast<std::size_t>(n), -1);
-    const int* outer = lu_.outerIndexPtr();
-    const int* inner = lu_.innerIndexPtr();
-    double* val = lu_.valuePtr();
-    ok_ = true;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      for (int p = outer[i]; p < outer[i + 1]; ++p) pos[static_cast<std::size_t>(inner[p])] = p;
-      for (int p = outer[i]; p < outer[i + 1] && inner[p] < i; ++p) {
-        const int k = inner[p];
-        const int dk = diag_[static_cast<std::size_t>(k)];
-        val[p] /= val[dk];
-        for (int q = dk + 1; q < outer[k + 1]; ++q) {
-          const int at = pos[static_cast<std::size_t>(inner[q])];
-          if (at >= 0) val[at] -= val[p] * val[q];
-        }
-      }
-      for (int p = outer[i]; p < outer[i + 1]; ++p) {
-        if (inner[p] == i) diag_[static_cast<std::size_t>(i)] = p;
-        pos[static_cast<std::size_t>(inner[p])] = -1;
-      }
-      if (diag_[static_cast<std::size_t>(i)] < 0 || val[diag_[static_cast<std::size_t>(i)]] == 0.0) ok_ = false;
-    }
-    return *this;
-  }
-  [[nodiscard]] Eigen::VectorXd solve(const Eigen::VectorXd& b) const {
-    const auto n = lu_.rows();
-    const int* outer = lu_.outerIndexPtr();
-    const int* inner = lu_.innerIndexPtr();
-    const double* val = lu_.valuePtr();
-    Eigen::VectorXd x = b;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      double s = x(i);
-      for (int p = outer[i]; p < diag_[static_cast<std::size_t>(i)]; ++p) s -= val[p] * x(inner[p]);
-      x(i) = s;
-    }
-    for (Eigen::Index i = n - 1; i >= 0; --i) {
-      const int d = diag_[static_cast<std::size_t>(i)];
-      double s = x(i);
-      for (int p = d + 1; p < outer[i + 1]; ++p) s -= val[p] * x(inner[p]);
-      x(i) = s / val[d];
-    }
-    return x;
-  }
-  [[nodiscard]] Eigen::ComputationInfo info() const { return ok_ ? Eigen::Success : Eigen::NumericalIssue; }
-  [[nodiscard]] Eigen::Index rows() const { return lu_.rows(); }
-  [[nodiscard]] Eigen::Index cols() const { return lu_.cols(); }
-
- private:
-  Row lu_;
-  std::vector<int> diag_;
-  bool ok_ = false;
-};
-
-// Solves A x = b: BiCGSTAB preconditioned by ILU(0), warm-started from x (the last step's
-// values), to a relative residual of 1e-6 (far below the splitting error of the step; the
-// pressure, which carries the volume balance, is solved directly); a direct sparse LU when
-// that does not converge (counted in `direct`). Returns false when even the LU fails.
-using RowMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor>;  // faster products, and the ILU's layout
-bool solve_linear(const RowMatrix& R, const Eigen::VectorXd& b, Eigen::VectorXd& x, int& direct) {
-  Eigen::BiCGSTAB<Eigen::SparseMatrix<double, Eigen::RowMajor>, Ilu0> it;
-  it.setTolerance(1e-6);
-  it.setMaxIterations(100);
-  it.compute(R);
-  if (it.preconditioner().info() == Eigen::Success) {
-    Eigen::VectorXd y = it.solveWithGuess(b, x);
-    if (it.info() == Eigen::Success && y.allFinite()) {
-      x = y;
-      return true;
-    }
-  }
-  ++direct;
-  const Eigen::SparseMatrix<double> A = R;
-  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(A);
-  if (lu.info() != Eigen::Success) return false;
-  x = lu.solve(b);
-  return x.allFinite();
+// One linear solve of the step, its iterations and fallback counted in the report.
+bool solve_system(LinearSolver& ls, const RowMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x, StepReport& rep) {
+  const bool ok = ls.solve(A, b, x);
+  rep.linear_iterations += ls.iterations();
+  if (ls.used_direct()) ++rep.direct_solves;
+  return ok;
 }
 
 // fraction of a wall's tangential stress kept (no slip 1, free slip 0, JJ mu_w / mu)
@@ -244,15 +160,53 @@ TwoFluidState TwoFluid2D::at_rest(const TwoFluidSpec& spec, std::vector<double> 
   return s;
 }
 
+// What a step reuses from the last one: the patterns and symbolic factorisations of its
+// sparse systems, the linear solvers' work, and the work arrays (sized by the grid), so that
+// a step allocates (almost) nothing.
 struct TwoFluid2D::Cache {
+  // the pressure Laplacian: its pattern (row-major), the same matrix column-major for the
+  // LDLT (symmetric: the same arrays, so later steps copy the values only) and its symbolic
+  // factorisation (once)
+  SparsityCache pressure_pattern;
+  Eigen::SparseMatrix<double> pressure_matrix;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> pressure;
-  Eigen::Index pressure_nnz = -1;
   SparsityCache swirl, energy;
   std::array<SparsityCache, 2> momentum;  // solids, gas
+  LinearSolver swirl_solver, energy_solver;
+  std::array<LinearSolver, 2> momentum_solver;
+  // work arrays
+  TwoFluidState next;  // the state being computed (swapped with the current one)
+  std::vector<LocalState> L;
+  std::vector<double> K, mus, lam, ps, mug, zeros, cen_s, cen_g, at, Ds, Dg, coef, prod, divu;
+  std::array<std::vector<double>, 4> wmu_s, wmu_g, wfrac_s;
+  SwirlProblem2D sp, gp;
+  SwirlOperator os, og;
+  Eigen::VectorXd b, w, rhs, pc, eb, th;
+  struct Phase {
+    MomentumProblem2D mp;
+    Eigen::VectorXd x, b, diag;
+    MomentumSolution v;
+  };
+  std::array<Phase, 2> ph;
+  EnergyAssembly2D ea;
 };
 
+TwoFluid2D::~TwoFluid2D() = default;
+TwoFluid2D::TwoFluid2D(TwoFluid2D&&) noexcept = default;
+TwoFluid2D& TwoFluid2D::operator=(TwoFluid2D&&) noexcept = default;
+TwoFluid2D::TwoFluid2D(const TwoFluid2D& o) : spec_(o.spec_), s_(o.s_), last_(o.last_), cache_(std::make_unique<Cache>()) {}
+TwoFluid2D& TwoFluid2D::operator=(const TwoFluid2D& o) {
+  if (this != &o) {
+    spec_ = o.spec_;
+    s_ = o.s_;
+    last_ = o.last_;
+    cache_ = std::make_unique<Cache>();
+  }
+  return *this;
+}
+
 TwoFluid2D::TwoFluid2D(const TwoFluidSpec& spec, TwoFluidState initial)
-    : spec_(spec), s_(std::move(initial)), cache_(std::make_shared<Cache>()) {
+    : spec_(spec), s_(std::move(initial)), cache_(std::make_unique<Cache>()) {
   spec_.validate();
   const Geo G(*spec_.grid);
   const auto n = static_cast<std::size_t>(G.n);
@@ -369,6 +323,7 @@ void TwoFluid2D::advance(double dt, TwoFluidState& nx_state, StepReport& rep) co
   const TwoFluidState& o = s_;
   TwoFluidState& s = nx_state;
   s = o;
+  Cache& W = *cache_;
   // BDF2 (variable step, omega = dt / dt_prev): d/dt y = (a0 y1 + a1 y0 + a2 y_prev) / dt
   const bool bdf2 = spec_.bdf2 && !o.prev_ws.empty() && o.dt > 0.0;
   const double om = bdf2 ? dt / o.dt : 0.0;
@@ -387,8 +342,10 @@ void TwoFluid2D::advance(double dt, TwoFluidState& nx_state, StepReport& rep) co
                                         c / static_cast<std::size_t>(nx), a1[c], o.time + dt, amax));
 
   // 2. closures at the cells
-  std::vector<LocalState> L(un);
-  std::vector<double> K(un), mus(un), lam(un), ps(un), mug(un);
+  std::vector<LocalState>& L = W.L;
+  std::vector<double>&K = W.K, &mus = W.mus, &lam = W.lam, &ps = W.ps, &mug = W.mug;
+  for (auto* v : {&K, &mus, &lam, &ps, &mug}) v->resize(un);
+  L.resize(un);
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) {
       const std::size_t c = G.c(i, j);
@@ -422,8 +379,8 @@ void TwoFluid2D::advance(double dt, TwoFluidState& nx_state, StepReport& rep) co
     return f * (G.axi ? b.angular_speed * x : b.speed);
   };
   // the swirl wall viscosities (solids: per face from the wall law; gas: no slip or free)
-  std::array<std::vector<double>, 4> wmu_s, wmu_g;
-  std::array<std::vector<double>, 4> wfrac_s;  // mu_wall / mu of the solids per face (for the strain rates)
+  std::array<std::vector<double>, 4>&wmu_s = W.wmu_s, &wmu_g = W.wmu_g;
+  std::array<std::vector<double>, 4>& wfrac_s = W.wfrac_s;  // mu_wall / mu of the solids per face (for the strain rates)
   for (int side = 0; side < 4; ++side) {
     const Boundary2D& b = B[static_cast<std::size_t>(side)];
     if (b.kind == BoundaryKind::axis) continue;
@@ -448,12 +405,21 @@ void TwoFluid2D::advance(double dt, TwoFluidState& nx_state, StepReport& rep) co
 
   // 3. swirl, both phases
   {
-    SwirlProblem2D sp{&g, mus, {}, wall_w, wmu_s};
-    SwirlProblem2D gp{&g, mug, {}, wall_w_gas, wmu_g};
-    SwirlOperator os = swirl_viscous(sp, 0), og = swirl_viscous(gp, n);
-    Triplets T = std::move(os.triplets);
+    SwirlProblem2D &sp = W.sp, &gp = W.gp;
+    sp.grid = gp.grid = &g;
+    sp.mu = mus;
+    gp.mu = mug;
+    sp.wall_w = wall_w;
+    gp.wall_w = wall_w_gas;
+    sp.wall_mu = wmu_s;
+    gp.wall_mu = wmu_g;
+    SwirlOperator &os = W.os, &og = W.og;
+    swirl_viscous(sp, 0, os, false);
+    swirl_viscous(gp, n, og, false);
+    Triplets& T = os.triplets;  // both phases, and the terms below
     T.insert(T.end(), og.triplets.begin(), og.triplets.end());
-    Eigen::VectorXd b(2 * n);
+    Eigen::VectorXd& b = W.b;
+    b.resize(2 * n);
     b << os.b, og.b;
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
@@ -502,12 +468,13 @@ void TwoFluid2D::advance(double dt, TwoFluidState& nx_state, StepReport& rep) co
         T.emplace_back(n + g.cell(i, ny - 1), n + g.cell(i, ny - 1), -rg * std::max(F, 0.0) * swirl_lever(g, i));
       }
     const RowMatrix& A = cache_->swirl.build(T, 2 * n);
-    Eigen::VectorXd w(2 * n);
+    Eigen::VectorXd& w = W.w;
+    w.resize(2 * n);
     for (std::size_t c = 0; c < un; ++c) {
       w(static_cast<Eigen::Index>(c)) = o.ws[c];
       w(static_cast<Eigen::Index>(un + c)) = o.wg[c];
     }
-    if (!solve_linear(A, b, w, rep.direct_solves)) throw TwoFluidFailure(fmt::format("swirl: singular system at t = {} s", o.time + dt));
+    if (!solve_system(W.swirl_solver, A, b, w, rep)) throw TwoFluidFailure(fmt::format("swirl: singular system at t = {} s", o.time + dt));
     for (std::size_t c = 0; c < un; ++c) {
       s.ws[c] = w(static_cast<Eigen::Index>(c));
       s.wg[c] = w(static_cast<Eigen::Index>(un + c));
@@ -533,7 +500,10 @@ void TwoFluid2D::advance(double dt, TwoFluidState& nx_state, StepReport& rep) co
   }
 
   // 4. in-plane momentum predictors
-  std::vector<double> cen_s(un, 0.0), cen_g(un, 0.0);
+  std::vector<double>&cen_s = W.cen_s, &cen_g = W.cen_g;
+  cen_s.assign(un, 0.0);
+  cen_g.assign(un, 0.0);
+  W.zeros.assign(un, 0.0);
   if (G.axi)
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
@@ -557,12 +527,7 @@ void TwoFluid2D::advance(double dt, TwoFluidState& nx_state, StepReport& rep) co
     if (gas_phase) return b.gas_free_slip ? 0.0 : 1.0;
     return b.solids.kind == WallKind::free_slip ? 0.0 : 1.0;
   };
-  struct Phase {
-    MomentumProblem2D mp;
-    Eigen::VectorXd x, diag;
-    MomentumSolution v;
-  };
-  std::array<Phase, 2> ph;
+  std::array<Cache::Phase, 2>& ph = W.ph;
   for (int k = 0; k < 2; ++k) {
     const bool gas_phase = k == 1;
     const double rho = gas_phase ? rg : rs;
@@ -577,8 +542,8 @@ void TwoFluid2D::advance(double dt, TwoFluidState& nx_state, StepReport& rep) co
     MomentumProblem2D& mp = ph[static_cast<std::size_t>(k)].mp;
     mp.grid = &g;
     mp.mu = gas_phase ? mug : mus;
-    mp.lambda = gas_phase ? std::vector<double>(un, 0.0) : lam;
-    mp.p = gas_phase ? std::vector<double>(un, 0.0) : ps;
+    mp.lambda = gas_phase ? W.zeros : lam;
+    mp.p = gas_phase ? W.zeros : ps;
     if (G.axi) mp.centrifugal = gas_phase ? cen_g : cen_s;
     mp.source_x = zero;
     mp.source_y = zero;
@@ -631,23 +596,24 @@ void TwoFluid2D::advance(double dt, TwoFluidState& nx_state, StepReport& rep) co
         mp.force_v[f] = V * (rho * af * (inertia_v - ubar * dvdx - v * dvdy - spec_.gravity) + kf * v_other[f] -
                              ap * (o.p[b] - o.p[a]) / (g.yc(j) - g.yc(j - 1)));
       }
-    const MomentumSystem sys = assemble_momentum(mp, &cache_->momentum[static_cast<std::size_t>(k)]);
-    Phase& P = ph[static_cast<std::size_t>(k)];
-    P.x.resize(sys.b.size());
+    Cache::Phase& P = ph[static_cast<std::size_t>(k)];
+    const RowMatrix& A = assemble_momentum(mp, W.momentum[static_cast<std::size_t>(k)], P.b);
+    P.x.resize(P.b.size());
     for (int j = 0; j < ny; ++j)
       for (int i = 1; i < nx; ++i) P.x(j * (nx - 1) + i - 1) = u0[G.ux(i, j)];
     for (int j = 1; j < ny; ++j)
       for (int i = 0; i < nx; ++i) P.x((nx - 1) * ny + (j - 1) * nx + i) = v0[G.vy(i, j)];
-    if (!solve_linear(sys.A, sys.b, P.x, rep.direct_solves))
+    if (!solve_system(W.momentum_solver[static_cast<std::size_t>(k)], A, P.b, P.x, rep))
       throw TwoFluidFailure(fmt::format("{} momentum: singular system at t = {} s", gas_phase ? "gas" : "solids", o.time + dt));
-    P.diag = -sys.A.diagonal();
-    P.v = momentum_velocities(mp, P.x);
+    P.diag = -A.diagonal();
+    momentum_velocities(mp, P.x, P.v);
   }
 
   // 5. pressure correction with partial elimination of drag
   // per face: alpha~ (the transported solids face fraction), D_s, D_g, area, distance
   const std::size_t nf = G.nxf() + G.nyf();
-  std::vector<double> at(nf, 0.0), Ds(nf, 0.0), Dg(nf, 0.0), coef(nf, 0.0);
+  std::vector<double>&at = W.at, &Ds = W.Ds, &Dg = W.Dg, &coef = W.coef;
+  for (auto* v : {&at, &Ds, &Dg, &coef}) v->assign(nf, 0.0);
   std::vector<double>& us = ph[0].v.u;
   std::vector<double>& vs = ph[0].v.v;
   std::vector<double>& ug = ph[1].v.u;
@@ -684,9 +650,9 @@ void TwoFluid2D::advance(double dt, TwoFluidState& nx_state, StepReport& rep) co
     }
   // the predicted net volume outflow of each cell, and the Laplacian of p'
   auto total_flux = [&](std::size_t f, double u_s, double u_g, double area) { return area * (at[f] * u_s + (1.0 - at[f]) * u_g); };
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n);
-  Triplets T;
-  T.reserve(static_cast<std::size_t>(5 * n));
+  Eigen::VectorXd& rhs = W.rhs;
+  rhs.setZero(n);
+  Triplets& T = W.pressure_pattern.triplets();
   auto link = [&](int P, int N, double c) {
     T.emplace_back(P, P, c);
     T.emplace_back(N, N, c);
@@ -720,18 +686,21 @@ void TwoFluid2D::advance(double dt, TwoFluidState& nx_state, StepReport& rep) co
     for (double c : coef) cmax = std::max(cmax, c);
     T.emplace_back(0, 0, cmax);
   }
-  Eigen::SparseMatrix<double> Lp(n, n);
-  Lp.setFromTriplets(T.begin(), T.end());
   // the pattern of the pressure Laplacian is the same every step: its ordering and symbolic
   // factorisation are computed once
-  auto& ldlt = cache_->pressure;
-  if (cache_->pressure_nnz != Lp.nonZeros()) {
+  const RowMatrix& Lr = W.pressure_pattern.build(T, n);
+  Eigen::SparseMatrix<double>& Lp = W.pressure_matrix;
+  auto& ldlt = W.pressure;
+  if (W.pressure_pattern.rebuilt() || Lp.nonZeros() != Lr.nonZeros()) {
+    Lp = Lr;
     ldlt.analyzePattern(Lp);
-    cache_->pressure_nnz = Lp.nonZeros();
+  } else {
+    std::copy(Lr.valuePtr(), Lr.valuePtr() + Lr.nonZeros(), Lp.valuePtr());  // symmetric: row- and column-major arrays agree
   }
   ldlt.factorize(Lp);
   if (ldlt.info() != Eigen::Success) throw TwoFluidFailure(fmt::format("pressure correction: singular system at t = {} s", o.time + dt));
-  const Eigen::VectorXd pc = ldlt.solve(rhs);
+  Eigen::VectorXd& pc = W.pc;
+  pc = ldlt.solve(rhs);
   for (std::size_t c = 0; c < un; ++c) s.p[c] = o.p[c] + pc(static_cast<Eigen::Index>(c));
   // corrected velocities and fluxes (the total volume flux of each face is kept; the solids
   // part is re-evaluated upwind of the corrected solids velocity)
@@ -768,11 +737,13 @@ void TwoFluid2D::advance(double dt, TwoFluidState& nx_state, StepReport& rep) co
   s.vg = vg;
 
   // 6. strain rates, then Theta
-  std::vector<double> prod(un), divu(un);
+  std::vector<double>&prod = W.prod, &divu = W.divu;
+  prod.resize(un);
+  divu.resize(un);
   {
     auto cu = [&](int i, int j) { return cell_velocity(g, us, vs, i, j)[0]; };
     auto cv = [&](int i, int j) { return cell_velocity(g, us, vs, i, j)[1]; };
-    auto W = [&](int i, int j) { return s.ws[G.c(i, j)]; };
+    auto wcell = [&](int i, int j) { return s.ws[G.c(i, j)]; };
     // a derivative across cells along x of f (cell values), with wall values (fraction kept)
     auto ddx = [&](auto&& f, int i, int j, double west_wall, double east_wall, double fw, double fe) {
       const double fc = f(i, j);
@@ -808,12 +779,12 @@ void TwoFluid2D::advance(double dt, TwoFluidState& nx_state, StepReport& rep) co
         const double wwest = wall_w(G.xf(0), g.yc(j)), weast = wall_w(G.xf(nx), g.yc(j));
         const double wsouth = wall_w(r, G.yf(0)), wnorth = wall_w(r, G.yf(ny));
         if (G.axi) {
-          auto omega_of = [&](int ii, int jj) { return W(ii, jj) / g.xc(ii); };
+          auto omega_of = [&](int ii, int jj) { return wcell(ii, jj) / g.xc(ii); };
           Srt = 0.5 * r * ddx(omega_of, i, j, G.xf(0) > 0.0 ? wwest / G.xf(0) : 0.0, weast / G.xf(nx), fin_w, fin_e);
         } else {
-          Srt = 0.5 * ddx(W, i, j, wwest, weast, fin_w, fin_e);
+          Srt = 0.5 * ddx(wcell, i, j, wwest, weast, fin_w, fin_e);
         }
-        Szt = 0.5 * ddy(W, i, j, wsouth, wnorth, fin_s, fin_n);
+        Szt = 0.5 * ddy(wcell, i, j, wsouth, wnorth, fin_s, fin_n);
         const double tr = Srr + Szz + Stt;
         const double SS = Srr * Srr + Szz * Szz + Stt * Stt + 2.0 * (Srz * Srz + Srt * Srt + Szt * Szt);
         const double dev = std::max(SS - tr * tr / 3.0, 0.0);
@@ -828,7 +799,7 @@ void TwoFluid2D::advance(double dt, TwoFluidState& nx_state, StepReport& rep) co
     // the shared operator (cfd::assemble_energy, verified by the manufactured solution):
     // conduction, upwind convection with the solids fluxes of the alpha update, and here
     // the transient, production, -p div u, dissipation and drag terms per cell
-    EnergyAssembly2D ea;
+    EnergyAssembly2D& ea = W.ea;
     ea.grid = &g;
     ea.kappa.resize(un);
     ea.diag.resize(un);
@@ -870,9 +841,10 @@ void TwoFluid2D::advance(double dt, TwoFluidState& nx_state, StepReport& rep) co
         ea.diag[uc] += area * 1.5 * sink * std::sqrt(t0);
       }
     }
-    const EnergySystem2D es = assemble_energy(ea, &cache_->energy);
-    Eigen::VectorXd th = Eigen::Map<const Eigen::VectorXd>(o.theta.data(), n);
-    if (!solve_linear(es.A, es.b, th, rep.direct_solves))
+    const RowMatrix& A = assemble_energy(ea, W.energy, W.eb);
+    Eigen::VectorXd& th = W.th;
+    th = Eigen::Map<const Eigen::VectorXd>(o.theta.data(), n);
+    if (!solve_system(W.energy_solver, A, W.eb, th, rep))
       throw TwoFluidFailure(fmt::format("granular energy: singular system at t = {} s", o.time + dt));
     for (std::size_t c = 0; c < un; ++c) s.theta[c] = th(static_cast<Eigen::Index>(c));
   }
@@ -945,11 +917,10 @@ StepReport TwoFluid2D::step(double t_stop) {
     throw TwoFluidFailure(fmt::format("time step {:.3g} s below dt_min {:.3g} s at t = {:.6g} s, limited by the {} limit{}", dt, spec_.dt_min, s_.time,
                                       limit, where));
   }
-  TwoFluidState next;
   StepReport rep;
-  advance(dt, next, rep);
+  advance(dt, cache_->next, rep);
   rep.limit = limit;
-  s_ = std::move(next);
+  std::swap(s_, cache_->next);
   last_ = rep;
   return rep;
 }

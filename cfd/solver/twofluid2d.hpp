@@ -129,6 +129,7 @@ struct StepReport {
   double slip = 0.0;               //!< torque-fitted wall: s after the step
   bool slip_saturated = false;     //!< s held at 0 or 0.999
   int direct_solves = 0;           //!< linear solves where BiCGSTAB + ILU(0) failed and a sparse LU took over
+  int linear_iterations = 0;       //!< BiCGSTAB iterations of the step's solves (swirl, momentum of both phases, Theta)
   std::string limit;               //!< what limited dt: cfl, acoustic, packing, positivity, growth, dt_max
 };
 
@@ -143,6 +144,12 @@ class TwoFluid2D {
  public:
   //! Validates the spec and the state's sizes and ranges (std::invalid_argument).
   TwoFluid2D(const TwoFluidSpec& spec, TwoFluidState initial);
+  //! A copy has the spec and state, and its own (empty) work arrays.
+  TwoFluid2D(const TwoFluid2D& o);
+  TwoFluid2D& operator=(const TwoFluid2D& o);
+  TwoFluid2D(TwoFluid2D&&) noexcept;
+  TwoFluid2D& operator=(TwoFluid2D&&) noexcept;
+  ~TwoFluid2D();
 
   //! Advances one adaptive step, at most to t_stop; throws TwoFluidFailure (state unchanged).
   StepReport step(double t_stop);
@@ -162,11 +169,11 @@ class TwoFluid2D {
   void advance(double dt, TwoFluidState& next, StepReport& rep) const;
   //! The step, what limits it, and the cell where (-1 for a global limit).
   double choose_step(double t_stop, std::string& limit, int& cell) const;
-  struct Cache;  // symbolic factorisations reused from step to step
+  struct Cache;  // patterns, symbolic factorisations and work arrays reused from step to step
   TwoFluidSpec spec_;
   TwoFluidState s_;
   StepReport last_;
-  std::shared_ptr<Cache> cache_;
+  std::unique_ptr<Cache> cache_;
 };
 
 }  // namespace hsgsim::cfd

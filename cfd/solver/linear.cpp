@@ -1,0 +1,177 @@
+#include "cfd/solver/linear.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/SparseLU>
+
+namespace hsgsim::cfd {
+
+void spmv(const RowMatrix& A, const Eigen::VectorXd& x, Eigen::VectorXd& y) {
+  const auto n = A.rows();
+  const int* outer = A.outerIndexPtr();
+  const int* inner = A.innerIndexPtr();
+  const double* val = A.valuePtr();
+  y.resize(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    double s = 0.0;
+    for (int p = outer[i]; p < outer[i + 1]; ++p) s += val[p] * x(inner[p]);
+    y(i) = s;
+  }
+}
+
+bool Ilu0::same_pattern(const RowMatrix& A) const {
+  if (A.rows() != n_ || static_cast<std::size_t>(A.nonZeros()) != inner_.size()) return false;
+  return std::equal(outer_.begin(), outer_.end(), A.outerIndexPtr()) && std::equal(inner_.begin(), inner_.end(), A.innerIndexPtr());
+}
+
+void Ilu0::analyse(const RowMatrix& A) {
+  ++analyses_;
+  n_ = A.rows();
+  const auto nnz = static_cast<std::size_t>(A.nonZeros());
+  outer_.assign(A.outerIndexPtr(), A.outerIndexPtr() + n_ + 1);
+  inner_.assign(A.innerIndexPtr(), A.innerIndexPtr() + nnz);
+  val_.resize(nnz);
+  diag_.assign(static_cast<std::size_t>(n_), -1);
+  for (Eigen::Index i = 0; i < n_; ++i)
+    for (int p = outer_[static_cast<std::size_t>(i)]; p < outer_[static_cast<std::size_t>(i) + 1]; ++p)
+      if (inner_[static_cast<std::size_t>(p)] == i) diag_[static_cast<std::size_t>(i)] = p;
+  // the updates of row i by each earlier row k of its lower part: the entries of row k's U
+  // whose columns row i has (the IKJ elimination restricted to the pattern)
+  first_.assign(nnz + 1, 0);
+  upd_.clear();
+  std::vector<int> pos(static_cast<std::size_t>(n_), -1);
+  for (Eigen::Index i = 0; i < n_; ++i) {
+    const int b = outer_[static_cast<std::size_t>(i)], e = outer_[static_cast<std::size_t>(i) + 1];
+    for (int p = b; p < e; ++p) pos[static_cast<std::size_t>(inner_[static_cast<std::size_t>(p)])] = p;
+    for (int p = b; p < e; ++p) {
+      first_[static_cast<std::size_t>(p)] = static_cast<int>(upd_.size());
+      const int k = inner_[static_cast<std::size_t>(p)];
+      if (k >= i) continue;
+      const int dk = diag_[static_cast<std::size_t>(k)];
+      if (dk < 0) continue;  // a missing pivot: factorize() reports it
+      for (int q = dk + 1; q < outer_[static_cast<std::size_t>(k) + 1]; ++q) {
+        const int at = pos[static_cast<std::size_t>(inner_[static_cast<std::size_t>(q)])];
+        if (at >= 0) upd_.push_back({at, q});
+      }
+    }
+    for (int p = b; p < e; ++p) pos[static_cast<std::size_t>(inner_[static_cast<std::size_t>(p)])] = -1;
+  }
+  first_[nnz] = static_cast<int>(upd_.size());
+}
+
+bool Ilu0::factorize(const RowMatrix& A) {
+  if (!same_pattern(A)) analyse(A);
+  std::copy(A.valuePtr(), A.valuePtr() + A.nonZeros(), val_.begin());
+  double* val = val_.data();
+  const int* first = first_.data();
+  const std::array<int, 2>* upd = upd_.data();
+  for (Eigen::Index i = 0; i < n_; ++i) {
+    const int d = diag_[static_cast<std::size_t>(i)];
+    if (d < 0) return false;
+    for (int p = outer_[static_cast<std::size_t>(i)]; p < d; ++p) {
+      const double l = val[p] / val[diag_[static_cast<std::size_t>(inner_[static_cast<std::size_t>(p)])]];
+      val[p] = l;
+      for (int u = first[p]; u < first[p + 1]; ++u) val[upd[u][0]] -= l * val[upd[u][1]];
+    }
+    if (val[d] == 0.0 || !std::isfinite(val[d])) return false;
+  }
+  return true;
+}
+
+void Ilu0::solve_in_place(Eigen::VectorXd& x) const {
+  const double* val = val_.data();
+  const int* inner = inner_.data();
+  for (Eigen::Index i = 0; i < n_; ++i) {
+    double s = x(i);
+    for (int p = outer_[static_cast<std::size_t>(i)]; p < diag_[static_cast<std::size_t>(i)]; ++p) s -= val[p] * x(inner[p]);
+    x(i) = s;
+  }
+  for (Eigen::Index i = n_ - 1; i >= 0; --i) {
+    const int d = diag_[static_cast<std::size_t>(i)];
+    double s = x(i);
+    for (int p = d + 1; p < outer_[static_cast<std::size_t>(i) + 1]; ++p) s -= val[p] * x(inner[p]);
+    x(i) = s / val[d];
+  }
+}
+
+// Right-preconditioned BiCGSTAB (van der Vorst 1992) with a restart when r0 . r vanishes.
+bool LinearSolver::bicgstab(const RowMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+  const auto n = A.rows();
+  const double bb = b.squaredNorm();
+  if (bb == 0.0) {
+    x.setZero(n);
+    return true;
+  }
+  const double tol2 = tolerance * tolerance * bb;
+  spmv(A, x, r_);
+  r_ = b - r_;
+  if (r_.squaredNorm() <= tol2) return true;
+  r0_ = r_;
+  double r0n = r0_.squaredNorm();
+  double rho = 1.0, alpha = 1.0, w = 1.0;
+  p_.setZero(n);
+  v_.setZero(n);
+  constexpr double eps2 = std::numeric_limits<double>::epsilon() * std::numeric_limits<double>::epsilon();
+  int restarts = 0;
+  for (iterations_ = 1; iterations_ <= max_iterations; ++iterations_) {
+    const double rho_old = rho;
+    rho = r0_.dot(r_);
+    if (std::abs(rho) < eps2 * r0n) {  // r0 and r orthogonal: restart from the current residual
+      if (++restarts > 10) return false;
+      r0_ = r_;
+      rho = r0n = r_.squaredNorm();
+      p_.setZero();
+      v_.setZero();
+      alpha = w = 1.0;
+    }
+    const double beta = (rho / rho_old) * (alpha / w);
+    p_ = r_ + beta * (p_ - w * v_);
+    y_ = p_;
+    ilu_.solve_in_place(y_);
+    spmv(A, y_, v_);
+    const double den = r0_.dot(v_);
+    if (den == 0.0 || !std::isfinite(den)) return false;
+    alpha = rho / den;
+    s_ = r_ - alpha * v_;
+    if (s_.squaredNorm() <= tol2) {
+      x += alpha * y_;
+      return x.allFinite();
+    }
+    z_ = s_;
+    ilu_.solve_in_place(z_);
+    spmv(A, z_, t_);
+    const double tt = t_.squaredNorm();
+    w = tt > 0.0 ? t_.dot(s_) / tt : 0.0;
+    x += alpha * y_ + w * z_;
+    r_ = s_ - w * t_;
+    if (r_.squaredNorm() <= tol2) return x.allFinite();
+    if (w == 0.0 || !std::isfinite(w)) return false;
+  }
+  return false;
+}
+
+bool LinearSolver::solve(const RowMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+  iterations_ = 0;
+  direct_ = false;
+  if (!A.isCompressed()) {
+    RowMatrix c = A;
+    c.makeCompressed();
+    return solve(c, b, x);
+  }
+  if (x.size() != A.rows()) x.setZero(A.rows());
+  guess_ = x;
+  if (ilu_.factorize(A) && bicgstab(A, b, x)) return true;
+  direct_ = true;
+  const Eigen::SparseMatrix<double> C = A;
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(C);
+  if (lu.info() != Eigen::Success) {
+    x = guess_;
+    return false;
+  }
+  x = lu.solve(b);
+  return x.allFinite();
+}
+
+}  // namespace hsgsim::cfd

@@ -1,0 +1,127 @@
+// The linear solves of the transient solver (cfd/solver/linear.hpp): ILU(0) + BiCGSTAB with the
+// sparse LU fallback, checked against exact solutions and the direct solver.
+#include <gtest/gtest.h>
+
+#include <Eigen/SparseLU>
+
+#include "cfd/solver/linear.hpp"
+
+namespace hsgsim::cfd {
+namespace {
+
+// The 5-point upwind convection-diffusion operator on an m x m grid (non-symmetric, an
+// M-matrix like the Theta and swirl systems), diffusion d, convection c along x.
+RowMatrix convection_diffusion(int m, double d, double c) {
+  std::vector<Eigen::Triplet<double>> t;
+  auto id = [m](int i, int j) { return j * m + i; };
+  for (int j = 0; j < m; ++j)
+    for (int i = 0; i < m; ++i) {
+      const int k = id(i, j);
+      double diag = 4.0 * d + c + 0.01;
+      if (i > 0) t.emplace_back(k, id(i - 1, j), -d - c);
+      if (i + 1 < m) t.emplace_back(k, id(i + 1, j), -d);
+      if (j > 0) t.emplace_back(k, id(i, j - 1), -d);
+      if (j + 1 < m) t.emplace_back(k, id(i, j + 1), -d);
+      t.emplace_back(k, k, diag);
+    }
+  RowMatrix A(m * m, m * m);
+  A.setFromTriplets(t.begin(), t.end());
+  return A;
+}
+
+Eigen::VectorXd direct(const RowMatrix& A, const Eigen::VectorXd& b) {
+  const Eigen::SparseMatrix<double> C = A;
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(C);
+  return lu.solve(b);
+}
+
+TEST(LinearSolver, Ilu0OfATridiagonalMatrixIsItsExactLu) {
+  // no fill for a tridiagonal matrix: the preconditioned iteration converges at once
+  const int n = 50;
+  std::vector<Eigen::Triplet<double>> t;
+  for (int i = 0; i < n; ++i) {
+    t.emplace_back(i, i, 2.5 + 0.1 * i);
+    if (i > 0) t.emplace_back(i, i - 1, -1.0);
+    if (i + 1 < n) t.emplace_back(i, i + 1, -1.2);
+  }
+  RowMatrix A(n, n);
+  A.setFromTriplets(t.begin(), t.end());
+  Eigen::VectorXd exact = Eigen::VectorXd::LinSpaced(n, -1.0, 2.0), b = A * exact, x = Eigen::VectorXd::Zero(n);
+  LinearSolver ls;
+  ls.tolerance = 1e-12;
+  ASSERT_TRUE(ls.solve(A, b, x));
+  EXPECT_FALSE(ls.used_direct());
+  EXPECT_EQ(ls.iterations(), 1);
+  EXPECT_LT((x - exact).norm() / exact.norm(), 1e-12);
+}
+
+TEST(LinearSolver, ConvectionDiffusionAgreesWithTheSparseLu) {
+  const RowMatrix A = convection_diffusion(30, 1.0, 3.0);
+  Eigen::VectorXd b(A.rows());
+  for (Eigen::Index i = 0; i < b.size(); ++i) b(i) = std::sin(0.1 * static_cast<double>(i)) + 0.5;
+  const Eigen::VectorXd ref = direct(A, b);
+  for (double tol : {1e-6, 1e-10}) {
+    LinearSolver ls;
+    ls.tolerance = tol;
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(b.size());
+    ASSERT_TRUE(ls.solve(A, b, x));
+    EXPECT_FALSE(ls.used_direct());
+    EXPECT_GT(ls.iterations(), 1);
+    EXPECT_LT(ls.iterations(), 60);
+    Eigen::VectorXd r(b.size());
+    spmv(A, x, r);
+    EXPECT_LE((b - r).norm(), tol * b.norm());  // the residual the tolerance promises
+    EXPECT_LT((x - ref).norm() / ref.norm(), 100.0 * tol);
+  }
+}
+
+TEST(LinearSolver, ReusesThePatternAndRecomputesItWhenItChanges) {
+  RowMatrix A = convection_diffusion(12, 1.0, 1.0);
+  Eigen::VectorXd b = Eigen::VectorXd::Ones(A.rows()), x = Eigen::VectorXd::Zero(A.rows());
+  LinearSolver ls;
+  ls.tolerance = 1e-10;
+  ASSERT_TRUE(ls.solve(A, b, x));
+  // new values, same pattern: no new analysis, and the new solution
+  for (Eigen::Index k = 0; k < A.nonZeros(); ++k) A.valuePtr()[k] *= 1.0 + 0.3 * std::cos(static_cast<double>(k));
+  ASSERT_TRUE(ls.solve(A, b, x));
+  EXPECT_EQ(ls.preconditioner().analyses(), 1);
+  EXPECT_LT((x - direct(A, b)).norm() / x.norm(), 1e-8);
+  // another pattern
+  const RowMatrix B = convection_diffusion(13, 1.0, 1.0);
+  Eigen::VectorXd bb = Eigen::VectorXd::Ones(B.rows()), y = Eigen::VectorXd::Zero(B.rows());
+  ASSERT_TRUE(ls.solve(B, bb, y));
+  EXPECT_EQ(ls.preconditioner().analyses(), 2);
+  EXPECT_LT((y - direct(B, bb)).norm() / y.norm(), 1e-8);
+}
+
+TEST(LinearSolver, FallsBackToTheSparseLuWhereIlu0HasNoPivot) {
+  // a permutation-like matrix: zero diagonal, ILU(0) impossible, the LU solves it exactly
+  std::vector<Eigen::Triplet<double>> t{{0, 1, 2.0}, {1, 0, 3.0}, {2, 2, 1.0}, {1, 1, 0.0}, {0, 0, 0.0}};
+  RowMatrix A(3, 3);
+  A.setFromTriplets(t.begin(), t.end());
+  Eigen::VectorXd b(3), x = Eigen::VectorXd::Zero(3);
+  b << 4.0, 9.0, -1.0;
+  LinearSolver ls;
+  ASSERT_TRUE(ls.solve(A, b, x));
+  EXPECT_TRUE(ls.used_direct());
+  EXPECT_NEAR(x(0), 3.0, 1e-14);
+  EXPECT_NEAR(x(1), 2.0, 1e-14);
+  EXPECT_NEAR(x(2), -1.0, 1e-14);
+}
+
+TEST(LinearSolver, ASingularSystemIsReportedAndAZeroRightSideGivesZero) {
+  std::vector<Eigen::Triplet<double>> t{{0, 0, 1.0}, {0, 1, 1.0}, {1, 0, 1.0}, {1, 1, 1.0}};
+  RowMatrix A(2, 2);
+  A.setFromTriplets(t.begin(), t.end());
+  Eigen::VectorXd b(2), x = Eigen::VectorXd::Zero(2);
+  b << 1.0, 2.0;  // inconsistent
+  LinearSolver ls;
+  EXPECT_FALSE(ls.solve(A, b, x));
+  const RowMatrix C = convection_diffusion(5, 1.0, 0.0);
+  Eigen::VectorXd z = Eigen::VectorXd::Ones(C.rows());
+  ASSERT_TRUE(ls.solve(C, Eigen::VectorXd::Zero(C.rows()), z));
+  EXPECT_EQ(z.norm(), 0.0);
+}
+
+}  // namespace
+}  // namespace hsgsim::cfd
