@@ -63,10 +63,13 @@ void time_steps(benchmark::State& st, const TwoFluidSpec& sp, const TwoFluidStat
   TwoFluid2D warm(sp, s0);
   while (warm.state().time < 0.1) (void)warm.step(0.1);
   TwoFluid2D solver(sp, warm.state());
+  double iterations = 0.0;
   for (auto _ : st) {
     const StepReport r = solver.step(1e9);
+    iterations += r.linear_iterations;
     benchmark::DoNotOptimize(r);
   }
+  st.counters["linear_iterations"] = benchmark::Counter(iterations, benchmark::Counter::kAvgIterations);
   st.counters["us_per_cell_step"] = benchmark::Counter(static_cast<double>(st.iterations()) * cells * 1e-6,
                                                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   st.counters["cells"] = cells;

@@ -45,6 +45,10 @@ LocalState Closures::at(double a, double theta, double shear) const {
   return s;
 }
 
+double Closures::pressure_at(double a, double theta) const {
+  return m_.density * theta * p_->reduced(a, g0_->value(a), m_.restitution) + fr_->pressure(a);
+}
+
 double Closures::equilibrium_theta(double a, double shear) const {
   const double e = m_.restitution, d = m_.diameter;
   const double g0 = g0_->value(a);

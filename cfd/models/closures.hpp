@@ -75,6 +75,8 @@ class Closures {
   [[nodiscard]] bool algebraic_temperature() const { return c_.temperature == "algebraic"; }
 
   [[nodiscard]] LocalState at(double alpha, double theta, double shear) const;
+  //! at(alpha, theta, shear).pressure() alone (kinetic-collisional + frictional) [Pa].
+  [[nodiscard]] double pressure_at(double alpha, double theta) const;
   //! Local-equilibrium Theta [m^2/s^2] at alpha and |shear rate| [1/s].
   [[nodiscard]] double equilibrium_theta(double alpha, double shear) const;
   //! Haff's time constant tau [s] of a homogeneously cooling gas at (alpha, Theta0).

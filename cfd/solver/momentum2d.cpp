@@ -17,6 +17,10 @@ struct Lin {
   std::array<int, 40> k{};
   std::array<double, 40> a{};
   double c = 0.0;
+  void reset() {  // (the arrays are not cleared: only the first n entries count)
+    n = 0;
+    c = 0.0;
+  }
   void push(int idx, double coef) {
     if (n == 40) throw std::logic_error("momentum: affine form overflow");
     k[static_cast<std::size_t>(n)] = idx;
@@ -293,7 +297,7 @@ class Operator {
         const double xw = g_.xc(i - 1), xe = g_.xc(i), rf = xf[static_cast<std::size_t>(i)];
         const double dy = yf[static_cast<std::size_t>(j) + 1] - yf[static_cast<std::size_t>(j)];
         const double Az = area_z(xw, xe), Vol = Az * dy;
-        r = Lin{};
+        r.reset();
         addSxx(i, j, area_r(xe, dy));
         addSxx(i - 1, j, -area_r(xw, dy));
         addShear(i, j + 1, Az);
@@ -314,7 +318,7 @@ class Operator {
         const double ys = g_.yc(j - 1), yn = g_.yc(j);
         const double x0 = xf[static_cast<std::size_t>(i)], x1 = xf[static_cast<std::size_t>(i) + 1];
         const double Az = area_z(x0, x1);
-        r = Lin{};
+        r.reset();
         addSyy(i, j, Az);
         addSyy(i, j - 1, -Az);
         addShear(i + 1, j, area_r(x1, yn - ys));

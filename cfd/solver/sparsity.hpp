@@ -21,28 +21,31 @@ class SparsityCache {
 
   //! The matrix of the triplets (duplicates summed), n x n, compressed.
   const Matrix& build(const Triplets& t, Eigen::Index n) {
-    rebuilt_ = !same_pattern(t, n);
-    if (rebuilt_) {
-      a_.resize(n, n);
-      a_.setFromTriplets(t.begin(), t.end());
-      a_.makeCompressed();
-      rows_.resize(t.size());
-      cols_.resize(t.size());
-      slot_.resize(t.size());
-      const int* outer = a_.outerIndexPtr();
-      const int* inner = a_.innerIndexPtr();
-      for (std::size_t k = 0; k < t.size(); ++k) {
-        rows_[k] = t[k].row();
-        cols_[k] = t[k].col();
-        const int* b = inner + outer[t[k].row()];
-        const int* e = inner + outer[t[k].row() + 1];
-        slot_[k] = static_cast<int>(std::lower_bound(b, e, t[k].col()) - inner);
+    rebuilt_ = false;
+    if (a_.rows() == n && t.size() == at_.size()) {
+      // one pass: check each triplet's position against the recorded one and add it in
+      double* v = a_.valuePtr();
+      std::fill(v, v + a_.nonZeros(), 0.0);
+      std::size_t k = 0;
+      for (; k < t.size(); ++k) {
+        const Slot& s = at_[k];
+        if (t[k].row() != s.row || t[k].col() != s.col) break;
+        v[s.slot] += t[k].value();
       }
-      return a_;
+      if (k == t.size()) return a_;
     }
-    double* v = a_.valuePtr();
-    std::fill(v, v + a_.nonZeros(), 0.0);
-    for (std::size_t k = 0; k < t.size(); ++k) v[slot_[k]] += t[k].value();
+    rebuilt_ = true;
+    a_.resize(n, n);
+    a_.setFromTriplets(t.begin(), t.end());
+    a_.makeCompressed();
+    at_.resize(t.size());
+    const int* outer = a_.outerIndexPtr();
+    const int* inner = a_.innerIndexPtr();
+    for (std::size_t k = 0; k < t.size(); ++k) {
+      const int* b = inner + outer[t[k].row()];
+      const int* e = inner + outer[t[k].row() + 1];
+      at_[k] = {t[k].row(), t[k].col(), static_cast<int>(std::lower_bound(b, e, t[k].col()) - inner)};
+    }
     return a_;
   }
   //! The matrix of the last build.
@@ -56,14 +59,11 @@ class SparsityCache {
   }
 
  private:
-  [[nodiscard]] bool same_pattern(const std::vector<Eigen::Triplet<double>>& t, Eigen::Index n) const {
-    if (a_.rows() != n || t.size() != rows_.size()) return false;
-    for (std::size_t k = 0; k < t.size(); ++k)
-      if (t[k].row() != rows_[k] || t[k].col() != cols_[k]) return false;
-    return true;
-  }
+  struct Slot {
+    int row, col, slot;  // a triplet's position and where it lands in the value array
+  };
   Matrix a_;
-  std::vector<int> rows_, cols_, slot_;
+  std::vector<Slot> at_;
   Triplets t_;
   bool rebuilt_ = false;
 };

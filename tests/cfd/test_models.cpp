@@ -174,6 +174,19 @@ TEST(Closures, BadNamesAndMaterialAreRejected) {
   }
 }
 
+TEST(Closures, PressureAtIsTheLocalStatesPressure) {
+  // the time-step limit evaluates the pressure alone: the same number as the full state,
+  // with and without friction, across the frictional onset
+  Material m;
+  for (const char* fr : {"none", "schaeffer"}) {
+    ModelChoice c;
+    c.friction = fr;
+    const Closures cl(m, c);
+    for (double a : {1e-6, 0.1, 0.45, 0.55, 0.6, 0.62})
+      for (double th : {1e-6, 1e-3, 0.5}) EXPECT_DOUBLE_EQ(cl.pressure_at(a, th), cl.at(a, th, 30.0).pressure()) << fr << " " << a << " " << th;
+  }
+}
+
 TEST(Beta0, ThesisEquation85) {
   // beta0 = psi g0 sqrt(3 m_n Theta / rho), g0 of Eq. 8.6
   const double a = 0.4, amax = 0.63, th = 0.01, mn = 7.85e-10, rho = 1500, psi = 1.0;
