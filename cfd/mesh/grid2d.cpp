@@ -45,26 +45,6 @@ Grid2D::Grid2D(Geometry2D g, std::vector<double> x_edges, std::vector<double> y_
   ny_ = static_cast<int>(yf_.size()) - 1;
 }
 
-double Grid2D::volume(int i, int j) const {
-  const double dy = yf_[static_cast<std::size_t>(j) + 1] - yf_[static_cast<std::size_t>(j)];
-  const double x0 = xf_[static_cast<std::size_t>(i)], x1 = xf_[static_cast<std::size_t>(i) + 1];
-  return g_ == Geometry2D::cartesian ? (x1 - x0) * dy * depth_ : std::numbers::pi * (x1 * x1 - x0 * x0) * dy;
-}
-
-double Grid2D::area_x(int i, int j) const {
-  const double dy = yf_[static_cast<std::size_t>(j) + 1] - yf_[static_cast<std::size_t>(j)];
-  return g_ == Geometry2D::cartesian ? dy * depth_ : 2.0 * std::numbers::pi * xf_[static_cast<std::size_t>(i)] * dy;
-}
-
-double Grid2D::y_area_between(double a, double b) const {
-  return g_ == Geometry2D::cartesian ? (b - a) * depth_ : std::numbers::pi * (b * b - a * a);
-}
-
-double Grid2D::area_y(int i, int) const {
-  const double x0 = xf_[static_cast<std::size_t>(i)], x1 = xf_[static_cast<std::size_t>(i) + 1];
-  return g_ == Geometry2D::cartesian ? (x1 - x0) * depth_ : std::numbers::pi * (x1 * x1 - x0 * x0);
-}
-
 FlowField Grid2D::flow_field() const {
   FlowField f;
   f.scene = "grid2d";

@@ -8,6 +8,7 @@
 //!   Cartesian:    V = dx dy depth,              A_x = dy depth,            A_y = dx depth
 //!   axisymmetric: V = pi (r_e^2 - r_w^2) dz,    A_r = 2 pi r_face dz,      A_z = pi (r_e^2 - r_w^2)
 
+#include <numbers>
 #include <vector>
 
 #include "cfd/field.hpp"
@@ -39,16 +40,23 @@ class Grid2D {
   [[nodiscard]] double dx(int i) const { return xf_[static_cast<std::size_t>(i) + 1] - xf_[static_cast<std::size_t>(i)]; }
   [[nodiscard]] double dy(int j) const { return yf_[static_cast<std::size_t>(j) + 1] - yf_[static_cast<std::size_t>(j)]; }
   //! The area normal to y between x = a and x = b: pi (b^2 - a^2) axisymmetric, (b - a) depth Cartesian.
-  [[nodiscard]] double y_area_between(double a, double b) const;
+  [[nodiscard]] double y_area_between(double a, double b) const {
+    return g_ == Geometry2D::cartesian ? (b - a) * depth_ : std::numbers::pi * (b * b - a * a);
+  }
   [[nodiscard]] const std::vector<double>& x_edges() const { return xf_; }
   [[nodiscard]] const std::vector<double>& y_edges() const { return yf_; }
   [[nodiscard]] double xc(int i) const { return 0.5 * (xf_[static_cast<std::size_t>(i)] + xf_[static_cast<std::size_t>(i) + 1]); }
   [[nodiscard]] double yc(int j) const { return 0.5 * (yf_[static_cast<std::size_t>(j)] + yf_[static_cast<std::size_t>(j) + 1]); }
-  [[nodiscard]] double volume(int i, int j) const;
+  [[nodiscard]] double volume(int i, int j) const {
+    const double x0 = xf_[static_cast<std::size_t>(i)], x1 = xf_[static_cast<std::size_t>(i) + 1];
+    return g_ == Geometry2D::cartesian ? (x1 - x0) * dy(j) * depth_ : std::numbers::pi * (x1 * x1 - x0 * x0) * dy(j);
+  }
   //! Area of the face normal to x at edge i (0..nx) of row j [m^2] (0 on the axis).
-  [[nodiscard]] double area_x(int i, int j) const;
+  [[nodiscard]] double area_x(int i, int j) const {
+    return g_ == Geometry2D::cartesian ? dy(j) * depth_ : 2.0 * std::numbers::pi * xf_[static_cast<std::size_t>(i)] * dy(j);
+  }
   //! Area of the face normal to y at edge j (0..ny) of column i [m^2].
-  [[nodiscard]] double area_y(int i, int j) const;
+  [[nodiscard]] double area_y(int i, int /*j*/) const { return y_area_between(xf_[static_cast<std::size_t>(i)], xf_[static_cast<std::size_t>(i) + 1]); }
   //! The mesh part of a FlowField (no fields; phi_s = 0): interior faces owner -> neighbour
   //! along +x and +y, boundary faces named west, east, south, north (axisymmetric: axis for
   //! a west edge at r = 0, whose zero-area faces are left out).

@@ -34,6 +34,7 @@ void Ilu0::analyse(const RowMatrix& A) {
   inner_.assign(A.innerIndexPtr(), A.innerIndexPtr() + nnz);
   val_.resize(nnz);
   diag_.assign(static_cast<std::size_t>(n_), -1);
+  inv_diag_.assign(static_cast<std::size_t>(n_), 0.0);
   for (Eigen::Index i = 0; i < n_; ++i)
     for (int p = outer_[static_cast<std::size_t>(i)]; p < outer_[static_cast<std::size_t>(i) + 1]; ++p)
       if (inner_[static_cast<std::size_t>(p)] == i) diag_[static_cast<std::size_t>(i)] = p;
@@ -71,11 +72,12 @@ bool Ilu0::factorize(const RowMatrix& A) {
     const int d = diag_[static_cast<std::size_t>(i)];
     if (d < 0) return false;
     for (int p = outer_[static_cast<std::size_t>(i)]; p < d; ++p) {
-      const double l = val[p] / val[diag_[static_cast<std::size_t>(inner_[static_cast<std::size_t>(p)])]];
+      const double l = val[p] * inv_diag_[static_cast<std::size_t>(inner_[static_cast<std::size_t>(p)])];
       val[p] = l;
       for (int u = first[p]; u < first[p + 1]; ++u) val[upd[u][0]] -= l * val[upd[u][1]];
     }
     if (val[d] == 0.0 || !std::isfinite(val[d])) return false;
+    inv_diag_[static_cast<std::size_t>(i)] = 1.0 / val[d];
   }
   return true;
 }
@@ -92,7 +94,7 @@ void Ilu0::solve_in_place(Eigen::VectorXd& x) const {
     const int d = diag_[static_cast<std::size_t>(i)];
     double s = x(i);
     for (int p = d + 1; p < outer_[static_cast<std::size_t>(i) + 1]; ++p) s -= val[p] * x(inner[p]);
-    x(i) = s / val[d];
+    x(i) = s * inv_diag_[static_cast<std::size_t>(i)];
   }
 }
 
