@@ -10,8 +10,9 @@
 namespace hsgsim::cfd {
 
 namespace {
-// The triplets of the system into T and its right side into b.
-void energy_triplets(const EnergyAssembly2D& e, SparsityCache::Triplets& T, Eigen::VectorXd& b) {
+// The terms of the system to sink(row, column, value) (repeats summed by the receiver) and
+// its right side into b.
+template <class Sink> void energy_terms(const EnergyAssembly2D& e, Sink&& add, Eigen::VectorXd& b) {
   if (!e.grid) throw std::invalid_argument("energy: a grid is required");
   const Grid2D& g = *e.grid;
   const int nx = g.nx(), ny = g.ny(), n = g.cells();
@@ -23,22 +24,21 @@ void energy_triplets(const EnergyAssembly2D& e, SparsityCache::Triplets& T, Eige
   const auto& xf = g.x_edges();
   const auto& yf = g.y_edges();
   const bool axis = g.geometry() == Geometry2D::axisymmetric && xf.front() == 0.0;
-  T.reserve(static_cast<std::size_t>(9 * n));
   b = Eigen::Map<const Eigen::VectorXd>(e.rhs.data(), n);
-  for (int c = 0; c < n; ++c) T.emplace_back(c, c, e.diag[static_cast<std::size_t>(c)]);
+  for (int c = 0; c < n; ++c) add(c, c, e.diag[static_cast<std::size_t>(c)]);
   auto face = [&](int P, int N, double C, double area, double dist) {
     const double kf = 0.5 * (e.kappa[static_cast<std::size_t>(P)] + e.kappa[static_cast<std::size_t>(N)]) * area / dist;
-    T.emplace_back(P, P, kf);
-    T.emplace_back(N, N, kf);
-    T.emplace_back(P, N, -kf);
-    T.emplace_back(N, P, -kf);
+    add(P, P, kf);
+    add(N, N, kf);
+    add(P, N, -kf);
+    add(N, P, -kf);
     // upwind, both directions always emitted (one of them 0): the pattern does not depend on
     // the flux signs
     const double cp = std::max(C, 0.0), cm = std::max(-C, 0.0);
-    T.emplace_back(P, P, cp);
-    T.emplace_back(N, P, -cp);
-    T.emplace_back(N, N, cm);
-    T.emplace_back(P, N, -cm);
+    add(P, P, cp);
+    add(N, P, -cp);
+    add(N, N, cm);
+    add(P, N, -cm);
   };
   auto conv = [&](std::size_t f) { return e.convection.empty() ? 0.0 : e.convection[f]; };
   for (int j = 0; j < ny; ++j)
@@ -50,7 +50,7 @@ void energy_triplets(const EnergyAssembly2D& e, SparsityCache::Triplets& T, Eige
   if (e.wall_theta) {
     auto wall = [&](int c, double area, double dist, double tw) {
       const double k = e.kappa[static_cast<std::size_t>(c)] * area / dist;
-      T.emplace_back(c, c, k);
+      add(c, c, k);
       b(c) += k * tw;
     };
     for (int j = 0; j < ny; ++j) {
@@ -68,16 +68,19 @@ void energy_triplets(const EnergyAssembly2D& e, SparsityCache::Triplets& T, Eige
 EnergySystem2D assemble_energy(const EnergyAssembly2D& e) {
   SparsityCache::Triplets T;
   EnergySystem2D s;
-  energy_triplets(e, T, s.b);
+  energy_terms(e, [&T](int r, int c, double v) { T.emplace_back(r, c, v); }, s.b);
   s.A.resize(s.b.size(), s.b.size());
   s.A.setFromTriplets(T.begin(), T.end());
   return s;
 }
 
 const SparsityCache::Matrix& assemble_energy(const EnergyAssembly2D& e, SparsityCache& cache, Eigen::VectorXd& b) {
-  SparsityCache::Triplets& T = cache.triplets();
-  energy_triplets(e, T, b);
-  return cache.build(T, b.size());
+  const auto n = static_cast<Eigen::Index>(e.kappa.size());
+  do {
+    cache.begin(n);
+    energy_terms(e, [&cache](int r, int c, double v) { cache.add(r, c, v); }, b);
+  } while (!cache.finish());
+  return cache.matrix();
 }
 
 EnergySolution solve_energy(const EnergyProblem2D& p, double theta_guess) {

@@ -212,7 +212,8 @@ class Operator {
 
   // The matrix rows and right side (A x = b): the residual's formulas, each term added to
   // the row being built with its factor (no temporaries).
-  void linear_rows(std::vector<Eigen::Triplet<double>>& T, Eigen::VectorXd& b) const {
+  // sink(row, column, value) takes each term (repeats summed by the receiver).
+  template <class Sink> void linear_rows(Sink&& sink, Eigen::VectorXd& b) const {
     const auto& xf = g_.x_edges();
     const auto& yf = g_.y_edges();
     const double pi = std::numbers::pi, depth = g_.depth();
@@ -289,7 +290,7 @@ class Operator {
     auto area_z = [&](double r0, double r1) { return axi_ ? pi * (r1 * r1 - r0 * r0) : (r1 - r0) * depth; };
     b.resize(unknowns());
     auto emit = [&](int row) {
-      for (int t = 0; t < r.n; ++t) T.emplace_back(row, r.k[static_cast<std::size_t>(t)], r.a[static_cast<std::size_t>(t)]);
+      for (int t = 0; t < r.n; ++t) sink(row, r.k[static_cast<std::size_t>(t)], r.a[static_cast<std::size_t>(t)]);
       b(row) = -r.c;
     };
     for (int j = 0; j < ny_; ++j)
@@ -376,7 +377,7 @@ MomentumSystem assemble_momentum(const MomentumProblem2D& p) {
   std::vector<Eigen::Triplet<double>> T;
   T.reserve(static_cast<std::size_t>(op.unknowns()) * 24);
   MomentumSystem s;
-  op.linear_rows(T, s.b);
+  op.linear_rows([&T](int r, int c, double v) { T.emplace_back(r, c, v); }, s.b);
   s.A.resize(op.unknowns(), op.unknowns());
   s.A.setFromTriplets(T.begin(), T.end());
   return s;
@@ -385,9 +386,11 @@ MomentumSystem assemble_momentum(const MomentumProblem2D& p) {
 const SparsityCache::Matrix& assemble_momentum(const MomentumProblem2D& p, SparsityCache& cache, Eigen::VectorXd& b) {
   check(p);
   Operator op(p);
-  SparsityCache::Triplets& T = cache.triplets();
-  op.linear_rows(T, b);
-  return cache.build(T, op.unknowns());
+  do {
+    cache.begin(op.unknowns());
+    op.linear_rows([&cache](int r, int c, double v) { cache.add(r, c, v); }, b);
+  } while (!cache.finish());
+  return cache.matrix();
 }
 
 MomentumSystem assemble_momentum_by_differences(const MomentumProblem2D& p) {

@@ -48,6 +48,43 @@ class SparsityCache {
     }
     return a_;
   }
+  //! Streaming build, without a triplet buffer: begin(n), add() each term in a fixed order,
+  //! then finish(). While the terms' positions repeat those of the cached pattern, each value
+  //! goes straight into its slot. finish() returns false when they did not (or there is no
+  //! pattern yet): the caller assembles again, the cache now recording triplets, and calls
+  //! finish() again, which then builds the new pattern and returns true:
+  //!   do { c.begin(n); assemble(c); } while (!c.finish());
+  void begin(Eigen::Index n) {
+    n_ = n;
+    k_ = 0;
+    streaming_ = a_.rows() == n && !at_.empty();
+    departed_ = false;
+    t_.clear();
+    if (streaming_) std::fill(a_.valuePtr(), a_.valuePtr() + a_.nonZeros(), 0.0);
+  }
+  void add(int row, int col, double v) {
+    if (!streaming_) {
+      t_.emplace_back(row, col, v);
+      return;
+    }
+    if (k_ < at_.size() && at_[k_].row == row && at_[k_].col == col) {
+      a_.valuePtr()[at_[k_].slot] += v;
+      ++k_;
+    } else {
+      departed_ = true;
+    }
+  }
+  bool finish() {
+    if (streaming_) {
+      rebuilt_ = false;
+      if (!departed_ && k_ == at_.size()) return true;
+      at_.clear();  // the next begin() records
+      return false;
+    }
+    build(t_, n_);
+    return true;
+  }
+
   //! The matrix of the last build.
   [[nodiscard]] const Matrix& matrix() const { return a_; }
   //! Whether the last build had a new pattern (sorted afresh).
@@ -66,6 +103,10 @@ class SparsityCache {
   std::vector<Slot> at_;
   Triplets t_;
   bool rebuilt_ = false;
+  // streaming
+  Eigen::Index n_ = 0;
+  std::size_t k_ = 0;
+  bool streaming_ = false, departed_ = false;
 };
 
 }  // namespace hsgsim::cfd

@@ -651,44 +651,47 @@ void TwoFluid2D::advance(double dt, TwoFluidState& nx_state, StepReport& rep) co
   // the predicted net volume outflow of each cell, and the Laplacian of p'
   auto total_flux = [&](std::size_t f, double u_s, double u_g, double area) { return area * (at[f] * u_s + (1.0 - at[f]) * u_g); };
   Eigen::VectorXd& rhs = W.rhs;
-  rhs.setZero(n);
-  Triplets& T = W.pressure_pattern.triplets();
+  SparsityCache& PC = W.pressure_pattern;
   auto link = [&](int P, int N, double c) {
-    T.emplace_back(P, P, c);
-    T.emplace_back(N, N, c);
-    T.emplace_back(P, N, -c);
-    T.emplace_back(N, P, -c);
+    PC.add(P, P, c);
+    PC.add(N, N, c);
+    PC.add(P, N, -c);
+    PC.add(N, P, -c);
   };
-  for (int j = 0; j < ny; ++j)
-    for (int i = 1; i < nx; ++i) {
-      const std::size_t f = G.ux(i, j);
-      const double F = total_flux(f, us[f], ug[f], g.area_x(i, j));
-      rhs(g.cell(i - 1, j)) -= F;
-      rhs(g.cell(i, j)) += F;
-      link(g.cell(i - 1, j), g.cell(i, j), coef[f]);
+  double cmax = 0.0;
+  for (double c : coef) cmax = std::max(cmax, c);
+  do {
+    rhs.setZero(n);
+    PC.begin(n);
+    for (int j = 0; j < ny; ++j)
+      for (int i = 1; i < nx; ++i) {
+        const std::size_t f = G.ux(i, j);
+        const double F = total_flux(f, us[f], ug[f], g.area_x(i, j));
+        rhs(g.cell(i - 1, j)) -= F;
+        rhs(g.cell(i, j)) += F;
+        link(g.cell(i - 1, j), g.cell(i, j), coef[f]);
+      }
+    for (int j = 1; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const std::size_t f = off + G.vy(i, j);
+        const double F = total_flux(f, vs[G.vy(i, j)], vg[G.vy(i, j)], g.area_y(i, j));
+        rhs(g.cell(i, j - 1)) -= F;
+        rhs(g.cell(i, j)) += F;
+        link(g.cell(i, j - 1), g.cell(i, j), coef[f]);
+      }
+    if (open_top)
+      for (int i = 0; i < nx; ++i) {
+        const std::size_t f = off + G.vy(i, ny);
+        rhs(g.cell(i, ny - 1)) -= g.area_y(i, ny) * vg[G.vy(i, ny)];
+        PC.add(g.cell(i, ny - 1), g.cell(i, ny - 1), coef[f]);
+      } else {
+      // closed: p' is fixed up to a constant; pinning cell 0 leaves every other row exact
+      PC.add(0, 0, cmax);
     }
-  for (int j = 1; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      const std::size_t f = off + G.vy(i, j);
-      const double F = total_flux(f, vs[G.vy(i, j)], vg[G.vy(i, j)], g.area_y(i, j));
-      rhs(g.cell(i, j - 1)) -= F;
-      rhs(g.cell(i, j)) += F;
-      link(g.cell(i, j - 1), g.cell(i, j), coef[f]);
-    }
-  if (open_top)
-    for (int i = 0; i < nx; ++i) {
-      const std::size_t f = off + G.vy(i, ny);
-      rhs(g.cell(i, ny - 1)) -= g.area_y(i, ny) * vg[G.vy(i, ny)];
-      T.emplace_back(g.cell(i, ny - 1), g.cell(i, ny - 1), coef[f]);
-    } else {
-    // closed: p' is fixed up to a constant; pinning cell 0 leaves every other row exact
-    double cmax = 0.0;
-    for (double c : coef) cmax = std::max(cmax, c);
-    T.emplace_back(0, 0, cmax);
-  }
+  } while (!PC.finish());
   // the pattern of the pressure Laplacian is the same every step: its ordering and symbolic
   // factorisation are computed once
-  const RowMatrix& Lr = W.pressure_pattern.build(T, n);
+  const RowMatrix& Lr = PC.matrix();
   Eigen::SparseMatrix<double>& Lp = W.pressure_matrix;
   auto& ldlt = W.pressure;
   if (W.pressure_pattern.rebuilt() || Lp.nonZeros() != Lr.nonZeros()) {

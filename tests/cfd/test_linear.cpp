@@ -5,6 +5,7 @@
 #include <Eigen/SparseLU>
 
 #include "cfd/solver/linear.hpp"
+#include "cfd/solver/sparsity.hpp"
 
 namespace hsgsim::cfd {
 namespace {
@@ -121,6 +122,63 @@ TEST(LinearSolver, ASingularSystemIsReportedAndAZeroRightSideGivesZero) {
   Eigen::VectorXd z = Eigen::VectorXd::Ones(C.rows());
   ASSERT_TRUE(ls.solve(C, Eigen::VectorXd::Zero(C.rows()), z));
   EXPECT_EQ(z.norm(), 0.0);
+}
+
+// the terms of a small matrix with repeats: (row, col, value)
+using Terms = std::vector<Eigen::Triplet<double>>;
+Eigen::MatrixXd dense(const Terms& t, int n) {
+  Eigen::MatrixXd d = Eigen::MatrixXd::Zero(n, n);
+  for (const auto& e : t) d(e.row(), e.col()) += e.value();
+  return d;
+}
+Terms terms(double scale) {
+  return {{0, 0, 1.0 * scale}, {0, 1, 2.0}, {1, 1, 3.0}, {0, 0, 0.5 * scale}, {2, 0, -1.0}, {2, 2, 4.0 * scale}, {1, 1, -0.25}};
+}
+
+TEST(SparsityCache, RefillsTheCachedPatternAndRebuildsANewOne) {
+  SparsityCache c;
+  const Terms a = terms(1.0), b = terms(3.0);
+  EXPECT_EQ(Eigen::MatrixXd(c.build(a, 3)), dense(a, 3));
+  EXPECT_TRUE(c.rebuilt());
+  EXPECT_EQ(Eigen::MatrixXd(c.build(b, 3)), dense(b, 3));  // same positions: refilled
+  EXPECT_FALSE(c.rebuilt());
+  Terms d = b;
+  d[4] = {2, 1, -1.0};  // a position moves
+  EXPECT_EQ(Eigen::MatrixXd(c.build(d, 3)), dense(d, 3));
+  EXPECT_TRUE(c.rebuilt());
+}
+
+TEST(SparsityCache, StreamingBuildAssemblesAgainWhenThePositionsDepart) {
+  SparsityCache c;
+  int passes = 0;
+  auto assemble = [&](const Terms& t) {
+    passes = 0;
+    do {
+      ++passes;
+      c.begin(3);
+      for (const auto& e : t) c.add(e.row(), e.col(), e.value());
+    } while (!c.finish());
+    return Eigen::MatrixXd(c.matrix());
+  };
+  const Terms a = terms(1.0), b = terms(-2.0);
+  EXPECT_EQ(assemble(a), dense(a, 3));  // no pattern yet: recorded in one pass
+  EXPECT_EQ(passes, 1);
+  EXPECT_TRUE(c.rebuilt());
+  EXPECT_EQ(assemble(b), dense(b, 3));  // streamed into the slots
+  EXPECT_EQ(passes, 1);
+  EXPECT_FALSE(c.rebuilt());
+  Terms moved = b;
+  moved[2] = {1, 2, 3.0};
+  EXPECT_EQ(assemble(moved), dense(moved, 3));  // departs: assembled again, recorded
+  EXPECT_EQ(passes, 2);
+  EXPECT_TRUE(c.rebuilt());
+  Terms fewer(moved.begin(), moved.end() - 1);
+  EXPECT_EQ(assemble(fewer), dense(fewer, 3));  // a missing term departs too
+  EXPECT_EQ(passes, 2);
+  Terms more = fewer;
+  more.emplace_back(2, 2, 1.0);
+  EXPECT_EQ(assemble(more), dense(more, 3));
+  EXPECT_EQ(passes, 2);
 }
 
 }  // namespace
