@@ -113,7 +113,7 @@ void BM_Couette2DStep(benchmark::State& st) {
   time_steps(st, sp, TwoFluid2D::at_rest(sp, std::vector<double>(static_cast<std::size_t>(g.cells()), 0.3), 1e-3), g.cells());
 }
 
-BENCHMARK(BM_DiscImpellerStep)->Arg(8)->Arg(16)->Arg(32)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Couette2DStep)->Arg(20)->Arg(40)->Arg(80)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DiscImpellerStep)->Arg(8)->Arg(16)->Arg(32)->Arg(64)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Couette2DStep)->Arg(20)->Arg(40)->Arg(80)->Arg(160)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
