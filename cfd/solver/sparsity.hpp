@@ -3,8 +3,8 @@
 //! Sparse matrices rebuilt every time step on the same pattern: the first build sorts the
 //! triplets (Eigen's setFromTriplets) and records where each triplet lands; later builds with
 //! the same triplet positions (checked, entry by entry) only zero the values and add each
-//! triplet into its slot - no sorting. A different pattern is simply built afresh. The cache
-//! also lends a triplet buffer (triplets()) that keeps its capacity from step to step.
+//! triplet into its slot - no sorting. A different pattern is simply built afresh. Or
+//! streamed (begin / add / finish, below): the terms go straight into their slots.
 
 #include <algorithm>
 #include <vector>
@@ -89,11 +89,6 @@ class SparsityCache {
   [[nodiscard]] const Matrix& matrix() const { return a_; }
   //! Whether the last build had a new pattern (sorted afresh).
   [[nodiscard]] bool rebuilt() const { return rebuilt_; }
-  //! An empty triplet buffer (its capacity kept between calls) to fill and pass to build().
-  Triplets& triplets() {
-    t_.clear();
-    return t_;
-  }
 
  private:
   struct Slot {
