@@ -140,6 +140,32 @@ TEST(TwoFluid2D, ClosedBoxKeepsTheSolidsVolumeAndAlphaBounded) {
   EXPECT_GT(amx, 0.56);  // the falling layer packs beyond its initial 0.55
 }
 
+// A copy of a solver mid-run carries on exactly as the original (its own work arrays and
+// patterns, built afresh: the same numbers), and stepping one leaves the other alone.
+TEST(TwoFluid2D, ACopyCarriesOnIdenticallyAndIndependently) {
+  const Closures cl = closures();
+  const Grid2D g(Geometry2D::cartesian, graded_edges(0.0, 0.02, 6), graded_edges(0.0, 0.04, 10), 0.01);
+  TwoFluidSpec sp;
+  sp.grid = &g;
+  sp.closures = &cl;
+  sp.gravity = 9.81;
+  std::vector<double> a(static_cast<std::size_t>(g.cells()), 0.0);
+  for (int j = 3; j < 7; ++j)
+    for (int i = 0; i < g.nx(); ++i) a[static_cast<std::size_t>(g.cell(i, j))] = 0.5;
+  TwoFluid2D one(sp, TwoFluid2D::at_rest(sp, a, 1e-4));
+  for (int k = 0; k < 20; ++k) (void)one.step(1.0);
+  TwoFluid2D two(one);
+  const TwoFluidState at_copy = two.state();
+  for (int k = 0; k < 20; ++k) (void)one.step(1.0);
+  EXPECT_EQ(two.state().alpha, at_copy.alpha);  // untouched by the original's steps
+  for (int k = 0; k < 20; ++k) (void)two.step(1.0);
+  EXPECT_EQ(two.state().time, one.state().time);
+  EXPECT_EQ(two.state().alpha, one.state().alpha);
+  EXPECT_EQ(two.state().theta, one.state().theta);
+  EXPECT_EQ(two.state().vs, one.state().vs);
+  EXPECT_EQ(two.state().p, one.state().p);
+}
+
 // The spin-up of the annular cell from rest with fixed steps converges at first order in time
 // with backward Euler, and with BDF2 for the momentum inertia too: the closures lagged by a
 // step, the explicit alpha update and the segregated coupling are first order, so BDF2 alone
