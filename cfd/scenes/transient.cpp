@@ -105,9 +105,13 @@ TransientEnd run_transient(const TwoFluidSpec& spec, TransientProgress& p, const
       throw;
     }
     const TwoFluidState& s = solver.state();
+    p.linear_iterations += r.linear_iterations;
+    p.direct_solves += r.direct_solves;
     if (p.steady_time >= 0.0 && c.average_window > 0.0) accumulate(p.averages, s, r.dt);
     if (s.time >= p.next_sample) {
-      const HistoryRow row = measure(*spec.grid, s, r, p.alpha_bed);
+      HistoryRow row = measure(*spec.grid, s, r, p.alpha_bed);
+      row.linear_iterations = p.linear_iterations;
+      row.direct_solves = p.direct_solves;
       p.history.push_back(row);
       if (hooks.on_sample) hooks.on_sample(row, solver);
       while (p.next_sample <= s.time) p.next_sample += c.sample_interval;

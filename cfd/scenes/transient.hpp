@@ -40,6 +40,9 @@ struct HistoryRow {
   double wall_height = 0;  //!< the highest cell centre of the last column with alpha > alpha_bed/2 [m]
   int packing_cells = 0;
   double slip = 0;  //!< slip fraction of a torque-fitted wall
+  //! Since the run began (a restart carries on counting): BiCGSTAB iterations, and linear
+  //! solves where BiCGSTAB failed and the sparse LU took over (StepReport's counts summed).
+  double linear_iterations = 0, direct_solves = 0;
   std::string limit;
 };
 
@@ -56,6 +59,7 @@ struct TransientProgress {
   double steady_time = -1.0;  //!< when the steady state was detected (< 0: not yet)
   FieldAverages averages;
   double alpha_bed = 0.5;     //!< the initial bed fraction (for wall_height)
+  double linear_iterations = 0, direct_solves = 0;  //!< running totals (HistoryRow)
 };
 
 struct TransientHooks {

@@ -47,7 +47,8 @@ constexpr HistoryColumn kHist[] = {
     {"mean_theta", &cfd::HistoryRow::mean_theta, 0}, {"kinetic_energy", &cfd::HistoryRow::kinetic_energy, 0},
     {"max_alpha", &cfd::HistoryRow::max_alpha, 0}, {"solids_volume", &cfd::HistoryRow::solids_volume, 0},
     {"bed_height", &cfd::HistoryRow::bed_height, 0}, {"wall_height", &cfd::HistoryRow::wall_height, 0},
-    {"slip", &cfd::HistoryRow::slip, 0}};
+    {"slip", &cfd::HistoryRow::slip, 0},           {"linear_iterations", &cfd::HistoryRow::linear_iterations, 0},
+    {"direct_solves", &cfd::HistoryRow::direct_solves, 0}};
 double get(const cfd::HistoryRow& r, const HistoryColumn& c) { return c.field ? r.*c.field : r.torque[static_cast<std::size_t>(c.side)]; }
 void set(cfd::HistoryRow& r, const HistoryColumn& c, double v) {
   if (c.field) r.*c.field = v;
@@ -73,7 +74,7 @@ void write_checkpoint_h5(const std::string& path, const cfd::TransientProgress& 
   h5::write(flow, "scalars", {s.time, static_cast<double>(s.step), s.dt, s.slip}, {4});
   for (const auto& a : kFlow) h5::write(flow, a.name, s.*a.field, {(s.*a.field).size()});
   H5::Group prog = file.createGroup("/progress");
-  h5::write(prog, "scalars", {p.next_sample, p.steady_time, p.alpha_bed, p.averages.duration}, {4});
+  h5::write(prog, "scalars", {p.next_sample, p.steady_time, p.alpha_bed, p.averages.duration, p.linear_iterations, p.direct_solves}, {6});
   for (const auto& a : kAvg) h5::write(prog, a.name, p.averages.*a.field, {(p.averages.*a.field).size()});
   H5::Group hg = file.createGroup("/history");
   const std::size_t n = p.history.size();
@@ -117,11 +118,13 @@ Checkpoint read_checkpoint_h5(const std::string& path) {
     H5::Group prog = file.openGroup("/progress");
     where = "/progress/scalars";
     const auto ps = h5::read(prog, "scalars");
-    if (ps.size() != 4) throw std::runtime_error("/progress/scalars has " + std::to_string(ps.size()) + " values, not 4");
+    if (ps.size() != 6) throw std::runtime_error("/progress/scalars has " + std::to_string(ps.size()) + " values, not 6");
     c.progress.next_sample = ps[0];
     c.progress.steady_time = ps[1];
     c.progress.alpha_bed = ps[2];
     c.progress.averages.duration = ps[3];
+    c.progress.linear_iterations = ps[4];
+    c.progress.direct_solves = ps[5];
     for (const auto& a : kAvg) {
       where = std::string("/progress/") + a.name;
       c.progress.averages.*a.field = h5::read(prog, a.name);

@@ -80,14 +80,14 @@ Scene couette_scene(const CfdSetup& s, const cfd::Closures& cl) {
 }
 
 std::string history_csv(const std::vector<cfd::HistoryRow>& h, cfd::Side drive, double volume) {
-  std::string t = "time_s,dt_s,torque_N_m,torque_walls_N_m,mean_alpha_s,mean_theta_m2_s2,kinetic_energy_J,bed_height_m,wall_height_m,max_alpha_s,solids_volume_m3,packing_cells,slip_fraction,dt_limit\n";
+  std::string t = "time_s,dt_s,torque_N_m,torque_walls_N_m,mean_alpha_s,mean_theta_m2_s2,kinetic_energy_J,bed_height_m,wall_height_m,max_alpha_s,solids_volume_m3,packing_cells,slip_fraction,dt_limit,linear_iterations,direct_solves\n";
   for (const auto& r : h) {
     double other = 0.0;
     for (int s = 0; s < 4; ++s)
       if (s != static_cast<int>(drive)) other += r.torque[static_cast<std::size_t>(s)];
-    t += fmt::format("{:.9g},{:.6g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.12g},{},{:.6g},{}\n", r.time, r.dt,
+    t += fmt::format("{:.9g},{:.6g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.12g},{},{:.6g},{},{:.0f},{:.0f}\n", r.time, r.dt,
                      r.torque[static_cast<std::size_t>(drive)], other, r.solids_volume / volume, r.mean_theta, r.kinetic_energy, r.bed_height, r.wall_height, r.max_alpha,
-                     r.solids_volume, r.packing_cells, r.slip, r.limit.empty() ? "start" : r.limit);
+                     r.solids_volume, r.packing_cells, r.slip, r.limit.empty() ? "start" : r.limit, r.linear_iterations, r.direct_solves);
   }
   return t;
 }
@@ -252,6 +252,8 @@ int run_transient_case(const Case& c, CfdSetup& setup, const RunOptions& opt) {
     std::printf("hsgsim: %s at t = %.5g s after %ld steps (%.1f s wall, %.2f us/cell/step); torque %.6g N m (mean of the last %.3g s)\n",
                 end == cfd::TransientEnd::steady ? "steady" : "end time, NOT steady", prog.flow.time, prog.flow.step, s,
                 prog.flow.step > 0 ? 1e6 * s / (static_cast<double>(prog.flow.step) * g.cells()) : 0.0, tq / k, setup.control.steady_window);
+    std::printf("hsgsim: linear solves: %.0f BiCGSTAB iterations (%.2f a step), %.0f sparse-LU fallbacks\n", prog.linear_iterations,
+                prog.flow.step > 0 ? prog.linear_iterations / static_cast<double>(prog.flow.step) : 0.0, prog.direct_solves);
     if (sc.wall_area > 0.0)
       std::printf("hsgsim: that is %.6g %s, comparable with the 1D steady solver (model = \"steady\")\n", tq / k / sc.wall_area,
                   sc.annular ? "N m per m of height" : "Pa of wall shear stress");

@@ -16,6 +16,10 @@ head -1 "$OUT/whole/history.csv" | grep -q '^time_s,dt_s,torque_N_m,' || { echo 
 # the solids volume over the vessel's, at every row: 0.58 x 15 mm / 150 mm of bed
 awk -F, 'NR == 1 { for (k = 1; k <= NF; ++k) if ($k == "mean_alpha_s") c = k; next }
          { d = $c - 0.058; if (d < 0) d = -d; if (d > 1e-9) { print "mean_alpha_s " $c " in row " NR; exit 1 } }' "$OUT/whole/history.csv"
+# the linear-solve counts: cumulative, a few BiCGSTAB iterations a step, no LU fallback here
+awk -F, 'NR == 1 { for (k = 1; k <= NF; ++k) { if ($k == "linear_iterations") c = k; if ($k == "direct_solves") d = k }; next }
+         { if ($c < last || $d != 0) { print "linear solves: " $c " iterations, " $d " fallbacks in row " NR; exit 1 }; last = $c }
+         END { if (!(last > 0)) { print "no linear iterations counted"; exit 1 } }' "$OUT/whole/history.csv"
 head -1 "$OUT/whole/surface_velocity.csv" | grep -q '^r_m,z_surface_m,alpha_s,u_theta_m_s' || { echo "surface_velocity.csv columns"; exit 1; }
 grep -q 'DataSet timestep' "$OUT/whole/flow_series.pvd" || { echo "empty pvd series"; exit 1; }
 # interrupted once the run is under way, then continued
