@@ -151,6 +151,7 @@ bool LinearSolver::bicgstab(const RowMatrix& A, const Eigen::VectorXd& b, Eigen:
     if (r_.squaredNorm() <= tol2) return x.allFinite();
     if (w == 0.0 || !std::isfinite(w)) return false;
   }
+  iterations_ = max_iterations;  // (the loop left it one past)
   return false;
 }
 

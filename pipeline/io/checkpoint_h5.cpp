@@ -34,11 +34,13 @@ constexpr AverageArray kAvg[] = {{"avg_alpha", &cfd::FieldAverages::alpha}, {"av
                                  {"avg_ws", &cfd::FieldAverages::ws},       {"avg_p", &cfd::FieldAverages::p},
                                  {"avg_shear", &cfd::FieldAverages::shear}, {"avg_us", &cfd::FieldAverages::us},
                                  {"avg_vs", &cfd::FieldAverages::vs},       {"avg_flux_s", &cfd::FieldAverages::flux_s}};
-// The numeric history columns: a member, or (member null) the torque of side `side`.
+// The numeric history columns: a member, or (member null) the torque of side `side`; an
+// optional column may be missing (a checkpoint of an earlier version): zeros.
 struct HistoryColumn {
   const char* name;
   double cfd::HistoryRow::*field;
   int side;
+  bool optional = false;
 };
 constexpr HistoryColumn kHist[] = {
     {"time", &cfd::HistoryRow::time, 0},           {"dt", &cfd::HistoryRow::dt, 0},
@@ -47,8 +49,8 @@ constexpr HistoryColumn kHist[] = {
     {"mean_theta", &cfd::HistoryRow::mean_theta, 0}, {"kinetic_energy", &cfd::HistoryRow::kinetic_energy, 0},
     {"max_alpha", &cfd::HistoryRow::max_alpha, 0}, {"solids_volume", &cfd::HistoryRow::solids_volume, 0},
     {"bed_height", &cfd::HistoryRow::bed_height, 0}, {"wall_height", &cfd::HistoryRow::wall_height, 0},
-    {"slip", &cfd::HistoryRow::slip, 0},           {"linear_iterations", &cfd::HistoryRow::linear_iterations, 0},
-    {"direct_solves", &cfd::HistoryRow::direct_solves, 0}};
+    {"slip", &cfd::HistoryRow::slip, 0},           {"linear_iterations", &cfd::HistoryRow::linear_iterations, 0, true},
+    {"direct_solves", &cfd::HistoryRow::direct_solves, 0, true}};
 double get(const cfd::HistoryRow& r, const HistoryColumn& c) { return c.field ? r.*c.field : r.torque[static_cast<std::size_t>(c.side)]; }
 void set(cfd::HistoryRow& r, const HistoryColumn& c, double v) {
   if (c.field) r.*c.field = v;
@@ -118,13 +120,15 @@ Checkpoint read_checkpoint_h5(const std::string& path) {
     H5::Group prog = file.openGroup("/progress");
     where = "/progress/scalars";
     const auto ps = h5::read(prog, "scalars");
-    if (ps.size() != 6) throw std::runtime_error("/progress/scalars has " + std::to_string(ps.size()) + " values, not 6");
+    // 6 values; 4 in a checkpoint of an earlier version (no linear-solve counts: from 0)
+    if (ps.size() != 6 && ps.size() != 4)
+      throw std::runtime_error("/progress/scalars has " + std::to_string(ps.size()) + " values, not 6");
     c.progress.next_sample = ps[0];
     c.progress.steady_time = ps[1];
     c.progress.alpha_bed = ps[2];
     c.progress.averages.duration = ps[3];
-    c.progress.linear_iterations = ps[4];
-    c.progress.direct_solves = ps[5];
+    c.progress.linear_iterations = ps.size() == 6 ? ps[4] : 0.0;
+    c.progress.direct_solves = ps.size() == 6 ? ps[5] : 0.0;
     for (const auto& a : kAvg) {
       where = std::string("/progress/") + a.name;
       c.progress.averages.*a.field = h5::read(prog, a.name);
@@ -139,6 +143,7 @@ Checkpoint read_checkpoint_h5(const std::string& path) {
     rows.resize(packing.size());
     for (std::size_t r = 0; r < rows.size(); ++r) rows[r].packing_cells = static_cast<int>(packing[r]);
     for (const auto& col : kHist) {
+      if (col.optional && H5Lexists(hg.getId(), col.name, H5P_DEFAULT) <= 0) continue;  // zeros
       const Vec v = column(col.name);
       if (v.size() != rows.size()) throw std::runtime_error(where + ": column length differs");
       for (std::size_t r = 0; r < rows.size(); ++r) set(rows[r], col, v[r]);

@@ -95,6 +95,19 @@ TEST(LinearSolver, ReusesThePatternAndRecomputesItWhenItChanges) {
   EXPECT_LT((y - direct(B, bb)).norm() / y.norm(), 1e-8);
 }
 
+TEST(LinearSolver, RunningOutOfIterationsFallsBackAndCountsTheIterationsDone) {
+  const RowMatrix A = convection_diffusion(30, 1.0, 3.0);
+  const Eigen::VectorXd b = Eigen::VectorXd::Ones(A.rows());
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(b.size());
+  LinearSolver ls;
+  ls.tolerance = 1e-12;
+  ls.max_iterations = 2;
+  ASSERT_TRUE(ls.solve(A, b, x));
+  EXPECT_TRUE(ls.used_direct());
+  EXPECT_EQ(ls.iterations(), 2);
+  EXPECT_LT((x - direct(A, b)).norm() / x.norm(), 1e-12);
+}
+
 TEST(LinearSolver, FallsBackToTheSparseLuWhereIlu0HasNoPivot) {
   // a permutation-like matrix: zero diagonal, ILU(0) impossible, the LU solves it exactly
   std::vector<Eigen::Triplet<double>> t{{0, 1, 2.0}, {1, 0, 3.0}, {2, 2, 1.0}, {1, 1, 0.0}, {0, 0, 0.0}};
