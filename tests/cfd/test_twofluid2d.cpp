@@ -105,16 +105,24 @@ TEST_P(Couette2D, ReachesTheSteadyOneDimensionalProfileWithinOnePercent) {
 
 INSTANTIATE_TEST_SUITE_P(Geometries, Couette2D, ::testing::Values(CouetteGeometry::annular, CouetteGeometry::plane));
 
+namespace {
+// A closed box (walls all round, no slip) under gravity.
+TwoFluidSpec closed_box(const Grid2D& g, const Closures& cl) {
+  TwoFluidSpec sp;
+  sp.grid = &g;
+  sp.closures = &cl;
+  sp.gravity = 9.81;
+  return sp;
+}
+}  // namespace
+
 // Beads poured as a loose layer into a closed box fall, pack and come to rest: the solids
 // volume is kept to round-off and 0 <= alpha < alpha_max after every step.
 TEST(TwoFluid2D, ClosedBoxKeepsTheSolidsVolumeAndAlphaBounded) {
   const Closures cl = closures();
   const double amax = cl.material().packing_limit;
   const Grid2D g(Geometry2D::cartesian, graded_edges(0.0, 0.02, 8), graded_edges(0.0, 0.04, 16), 0.01);
-  TwoFluidSpec sp;
-  sp.grid = &g;
-  sp.closures = &cl;
-  sp.gravity = 9.81;
+  const TwoFluidSpec sp = closed_box(g, cl);
   std::vector<double> a(static_cast<std::size_t>(g.cells()), 0.0);
   for (int j = 0; j < g.ny(); ++j)
     for (int i = 0; i < g.nx(); ++i)
@@ -145,10 +153,7 @@ TEST(TwoFluid2D, ClosedBoxKeepsTheSolidsVolumeAndAlphaBounded) {
 TEST(TwoFluid2D, ACopyCarriesOnIdentically) {
   const Closures cl = closures();
   const Grid2D g(Geometry2D::cartesian, graded_edges(0.0, 0.02, 6), graded_edges(0.0, 0.04, 10), 0.01);
-  TwoFluidSpec sp;
-  sp.grid = &g;
-  sp.closures = &cl;
-  sp.gravity = 9.81;
+  const TwoFluidSpec sp = closed_box(g, cl);
   std::vector<double> a(static_cast<std::size_t>(g.cells()), 0.0);
   for (int j = 3; j < 7; ++j)
     for (int i = 0; i < g.nx(); ++i) a[static_cast<std::size_t>(g.cell(i, j))] = 0.5;
