@@ -75,12 +75,8 @@ EnergySystem2D assemble_energy(const EnergyAssembly2D& e) {
 }
 
 const SparsityCache::Matrix& assemble_energy(const EnergyAssembly2D& e, SparsityCache& cache, Eigen::VectorXd& b) {
-  const auto n = static_cast<Eigen::Index>(e.kappa.size());
-  do {
-    cache.begin(n);
-    energy_terms(e, [&cache](int r, int c, double v) { cache.add(r, c, v); }, b);
-  } while (!cache.finish());
-  return cache.matrix();
+  return cache.assemble(static_cast<Eigen::Index>(e.kappa.size()),
+                        [&](SparsityCache& sink) { energy_terms(e, [&sink](int r, int c, double v) { sink.add(r, c, v); }, b); });
 }
 
 EnergySolution solve_energy(const EnergyProblem2D& p, double theta_guess) {

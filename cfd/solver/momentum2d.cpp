@@ -386,11 +386,7 @@ MomentumSystem assemble_momentum(const MomentumProblem2D& p) {
 const SparsityCache::Matrix& assemble_momentum(const MomentumProblem2D& p, SparsityCache& cache, Eigen::VectorXd& b) {
   check(p);
   Operator op(p);
-  do {
-    cache.begin(op.unknowns());
-    op.linear_rows([&cache](int r, int c, double v) { cache.add(r, c, v); }, b);
-  } while (!cache.finish());
-  return cache.matrix();
+  return cache.assemble(op.unknowns(), [&](SparsityCache& sink) { op.linear_rows([&sink](int r, int c, double v) { sink.add(r, c, v); }, b); });
 }
 
 MomentumSystem assemble_momentum_by_differences(const MomentumProblem2D& p) {

@@ -48,12 +48,21 @@ class SparsityCache {
     }
     return a_;
   }
-  //! Streaming build, without a triplet buffer: begin(n), add() each term in a fixed order,
-  //! then finish(). While the terms' positions repeat those of the cached pattern, each value
-  //! goes straight into its slot. finish() returns false when they did not (or there is no
-  //! pattern yet): the caller assembles again, the cache now recording triplets, and calls
-  //! finish() again, which then builds the new pattern and returns true:
-  //!   do { c.begin(n); assemble(c); } while (!c.finish());
+  //! Streaming build, without a triplet buffer: terms(*this) calls add(row, col, value) for
+  //! each term, in a fixed order. While the terms' positions repeat those of the cached
+  //! pattern, each value goes straight into its slot; when they do not (or there is no pattern
+  //! yet), terms is called once more with the cache recording triplets, and the new pattern is
+  //! built from them. terms must therefore start from scratch on every call (its other outputs
+  //! too). Returns the matrix.
+  template <class Terms> const Matrix& assemble(Eigen::Index n, Terms&& terms) {
+    do {
+      begin(n);
+      terms(*this);
+    } while (!finish());
+    return a_;
+  }
+  //! The steps of assemble(): begin(n), add() each term, then finish(), false when the terms
+  //! departed from the cached pattern (assemble again; the cache now records).
   void begin(Eigen::Index n) {
     n_ = n;
     k_ = 0;

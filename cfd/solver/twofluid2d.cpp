@@ -19,7 +19,7 @@ namespace hsgsim::cfd {
 
 namespace {
 
-using Triplets = std::vector<Eigen::Triplet<double>>;
+using Triplets = SparsityCache::Triplets;
 constexpr std::array<const char*, 4> kSide{"west", "east", "south", "north"};
 
 // The packing mobility: 1 below amax - band, a C1 smoothstep to 0 at amax.
@@ -652,17 +652,16 @@ void TwoFluid2D::advance(double dt, TwoFluidState& nx_state, StepReport& rep) co
   auto total_flux = [&](std::size_t f, double u_s, double u_g, double area) { return area * (at[f] * u_s + (1.0 - at[f]) * u_g); };
   Eigen::VectorXd& rhs = W.rhs;
   SparsityCache& PC = W.pressure_pattern;
-  auto link = [&](int P, int N, double c) {
-    PC.add(P, P, c);
-    PC.add(N, N, c);
-    PC.add(P, N, -c);
-    PC.add(N, P, -c);
-  };
   double cmax = 0.0;
   for (double c : coef) cmax = std::max(cmax, c);
-  do {
+  PC.assemble(n, [&](SparsityCache& sink) {
+    auto link = [&](int P, int N, double c) {
+      sink.add(P, P, c);
+      sink.add(N, N, c);
+      sink.add(P, N, -c);
+      sink.add(N, P, -c);
+    };
     rhs.setZero(n);
-    PC.begin(n);
     for (int j = 0; j < ny; ++j)
       for (int i = 1; i < nx; ++i) {
         const std::size_t f = G.ux(i, j);
@@ -683,12 +682,12 @@ void TwoFluid2D::advance(double dt, TwoFluidState& nx_state, StepReport& rep) co
       for (int i = 0; i < nx; ++i) {
         const std::size_t f = off + G.vy(i, ny);
         rhs(g.cell(i, ny - 1)) -= g.area_y(i, ny) * vg[G.vy(i, ny)];
-        PC.add(g.cell(i, ny - 1), g.cell(i, ny - 1), coef[f]);
+        sink.add(g.cell(i, ny - 1), g.cell(i, ny - 1), coef[f]);
       } else {
       // closed: p' is fixed up to a constant; pinning cell 0 leaves every other row exact
-      PC.add(0, 0, cmax);
+      sink.add(0, 0, cmax);
     }
-  } while (!PC.finish());
+  });
   // the pattern of the pressure Laplacian is the same every step: its ordering and symbolic
   // factorisation are computed once
   const RowMatrix& Lr = PC.matrix();

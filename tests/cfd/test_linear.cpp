@@ -166,12 +166,10 @@ TEST(SparsityCache, StreamingBuildAssemblesAgainWhenThePositionsDepart) {
   int passes = 0;
   auto assemble = [&](const Terms& t) {
     passes = 0;
-    do {
+    return Eigen::MatrixXd(c.assemble(3, [&](SparsityCache& sink) {
       ++passes;
-      c.begin(3);
-      for (const auto& e : t) c.add(e.row(), e.col(), e.value());
-    } while (!c.finish());
-    return Eigen::MatrixXd(c.matrix());
+      for (const auto& e : t) sink.add(e.row(), e.col(), e.value());
+    }));
   };
   const Terms a = terms(1.0), b = terms(-2.0);
   EXPECT_EQ(assemble(a), dense(a, 3));  // no pattern yet: recorded in one pass
