@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <numbers>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -24,6 +26,14 @@ std::vector<int> zones(const hsgsim::cfd::FlowField& f) {
   std::vector<int> z;
   for (const auto& c : f.cell_centre) z.push_back(zone(c[0], c[1]));
   return z;
+}
+// threshold bins in beta0 alone (edges given), one alpha bin
+BuildOptions beta0_bins_only(std::vector<double> edges) {
+  BuildOptions o;
+  o.partition.beta0_edges = std::move(edges);
+  o.partition.alpha_edges = {};
+  o.partition.alpha_bins = 1;
+  return o;
 }
 BuildOptions threshold_with_edges() {
   BuildOptions o;
@@ -67,10 +77,7 @@ TEST(Threshold, RecoversKnownZonesExactly) {
 TEST(Threshold, CompartmentsAreContiguousAndSmallPiecesMerge) {
   // the same beta0 on the left and right strips: two compartments, not one
   auto f = grid(60, 30, 1.0 / 60, [](double, double) { return 0.3; }, [](double x, double) { return x < 0.3 || x > 0.7 ? 1e-12 : 1e-10; });
-  BuildOptions o;
-  o.partition.beta0_edges = {1e-11};
-  o.partition.alpha_edges = {};
-  o.partition.alpha_bins = 1;
+  const BuildOptions o = beta0_bins_only({1e-11});
   const BuildResult r = build_network(f, prepare_fields(f, {}), o);
   EXPECT_EQ(r.network.size(), 3);
   // a 2-cell speck of high beta0 inside the left strip is merged into it (below 1 % of the volume)
@@ -293,10 +300,7 @@ TEST(Fields, TimeAverageOfSnapshots) {
 // flux out of it in this snapshot, an infinite residence time and Da).
 TEST(Build, ACompartmentWithoutSolidsHasFiniteZeroMeans) {
   const auto f = grid(20, 20, 0.05, [](double, double y) { return y < 0.5 ? 0.5 : 0.0; }, [](double, double y) { return y < 0.5 ? 1e-11 : 0.0; });
-  BuildOptions o;
-  o.partition.beta0_edges = {1e-20};
-  o.partition.alpha_edges = {};
-  o.partition.alpha_bins = 1;
+  const BuildOptions o = beta0_bins_only({1e-20});
   const BuildResult r = build_network(f, prepare_fields(f, {}), o);
   ASSERT_EQ(r.network.size(), 2);
   int empty = 0;
