@@ -68,7 +68,7 @@ void write_checkpoint_h5(const std::string& path, const cfd::TransientProgress& 
                          int nx, int ny) {
   H5::H5File file(path, H5F_ACC_TRUNC);
   H5::Group root = file.openGroup("/");
-  h5::attribute(root, "case", case_text);
+  h5::write_text(root, "case", case_text);
   h5::attribute(root, "scene", scene);
   h5::attribute(root, "grid", fmt::format("{} x {}", nx, ny));
   H5::Group flow = file.createGroup("/flow");
@@ -101,7 +101,7 @@ Checkpoint read_checkpoint_h5(const std::string& path) {
     H5::H5File file(path, H5F_ACC_RDONLY);
     H5::Group root = file.openGroup("/");
     where = "attributes";
-    c.case_text = read_attribute(root, "case");
+    c.case_text = h5::read_text(root, "case");
     c.scene = read_attribute(root, "scene");
     if (std::sscanf(read_attribute(root, "grid").c_str(), "%d x %d", &c.nx, &c.ny) != 2) throw std::runtime_error("grid attribute");
     H5::Group flow = file.openGroup("/flow");

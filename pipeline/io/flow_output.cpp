@@ -23,7 +23,7 @@ void write_flow_h5(const std::string& path, const cfd::FlowField& f, const std::
   h5::attribute(root, "scene", f.scene);
   h5::attribute(root, "time_s", fmt::format("{:.17g}", f.time));
   for (const auto& [k, v] : f.attributes) h5::attribute(root, k, v);
-  h5::attribute(root, "case", case_text);
+  h5::write_text(root, "case", case_text);
   h5::attribute(root, "status", status);
   const hsize_t n = f.cells(), nf = f.faces();
   H5::Group mesh = file.createGroup("/mesh");

@@ -10,6 +10,25 @@ void attribute(H5::H5Object& o, const std::string& name, const std::string& valu
   a.write(t, value.empty() ? std::string(" ") : value);
 }
 
+void write_text(H5::Group& g, const std::string& name, const std::string& value) {
+  const H5::StrType t(H5::PredType::C_S1, value.empty() ? 1 : value.size());
+  H5::DataSet d = g.createDataSet(name, t, H5::DataSpace(H5S_SCALAR));
+  d.write(value.empty() ? std::string(" ") : value, t);
+}
+
+std::string read_text(const H5::Group& g, const std::string& name) {
+  std::string v;
+  if (g.nameExists(name)) {
+    const H5::DataSet d = g.openDataSet(name);
+    d.read(v, d.getStrType());
+  } else {
+    const H5::Attribute a = g.openAttribute(name);
+    a.read(a.getStrType(), v);
+  }
+  while (!v.empty() && v.back() == '\0') v.pop_back();
+  return v == " " ? std::string() : v;
+}
+
 void write(H5::Group& g, const std::string& name, const std::vector<double>& data, const std::vector<hsize_t>& dims,
            const std::string& unit) {
   const H5::DataSpace space(static_cast<int>(dims.size()), dims.data());

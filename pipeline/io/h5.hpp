@@ -13,6 +13,12 @@ void write(H5::Group& g, const std::string& name, const std::vector<double>& dat
 void write_ints(H5::Group& g, const std::string& name, const std::vector<int>& data);
 void write_strings(H5::Group& g, const std::string& name, const std::vector<std::string>& data);
 void attribute(H5::H5Object& o, const std::string& name, const std::string& value);
+//! A text of any length (a case file) as a scalar string dataset: HDF5 attributes are
+//! limited to 64 KiB in the object header, datasets are not.
+void write_text(H5::Group& g, const std::string& name, const std::string& value);
+//! The text written by write_text; files of earlier versions kept it as an attribute of the
+//! same name, which is read too. Throws H5::Exception when neither exists.
+std::string read_text(const H5::Group& g, const std::string& name);
 std::vector<double> read(const H5::Group& g, const std::string& name, std::vector<hsize_t>* dims = nullptr);
 std::vector<std::string> read_strings(const H5::Group& g, const std::string& name);
 

@@ -93,7 +93,7 @@ void write_network_h5(const std::string& path, const cp::BuildResult& r, const c
   h5::attribute(g, "snapshots", sources);
   h5::attribute(g, "notes", fmt::format("{}", fmt::join(r.notes, "; ")));
   H5::Group root = file.openGroup("/");
-  h5::attribute(root, "case", case_text);
+  h5::write_text(root, "case", case_text);
 }
 
 
