@@ -6,7 +6,7 @@ configure_file(default_case.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/pipelin
 add_library(hsgsim_pipeline
   case/units.cpp case/schema.cpp case/case.cpp
   io/h5.cpp io/network_h5.cpp io/pbm_output.cpp io/flow_output.cpp io/snapshot_vtk.cpp io/checkpoint_h5.cpp
-  run/pbm_case.cpp run/run_pbm.cpp run/cfd_case.cpp run/run_cfd.cpp run/run_compartments.cpp run/run_transient.cpp run/stop.cpp
+  run/pbm_case.cpp run/run_pbm.cpp run/cfd_case.cpp run/run_cfd.cpp run/run_compartments.cpp run/run_transient.cpp run/stop.cpp run/output_dir.cpp
   report/progress.cpp report/plots.cpp)
 target_include_directories(hsgsim_pipeline PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_definitions(hsgsim_pipeline PRIVATE HSGSIM_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
@@ -18,3 +18,10 @@ vtk_module_autoinit(TARGETS hsgsim_pipeline MODULES ${VTK_LIBRARIES})
 add_executable(hsgsim main.cpp)
 target_compile_definitions(hsgsim PRIVATE HSGSIM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(hsgsim PRIVATE hsgsim_pipeline CLI11::CLI11 hsgsim_warnings)
+
+# `cmake --install`: the command in bin/, its plotting scripts in share/hsgsim/scripts (found
+# relative to the executable, pipeline/report/plots.hpp)
+include(GNUInstallDirs)
+install(TARGETS hsgsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+file(GLOB HSGSIM_PLOT_SCRIPTS ${PROJECT_SOURCE_DIR}/scripts/*.py)
+install(PROGRAMS ${HSGSIM_PLOT_SCRIPTS} DESTINATION ${CMAKE_INSTALL_DATADIR}/hsgsim/scripts)

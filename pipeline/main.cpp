@@ -1,20 +1,30 @@
-//! hsgsim: the command line. Exit codes: 0 ok, 1 internal error, 2 bad input, 3 a
-//! numerical failure (the last good state is written).
+//! hsgsim: the command line. Exit codes: 0 ok, 1 internal error (a bug), 2 bad input or an
+//! unusable output location, 3 a numerical failure (the last good state is written), 130
+//! interrupted (SIGINT/SIGTERM or the --max-wall limit; the last good state is written).
+//!
+//! Every command first checks everything it can before any work (the case, the chain, the
+//! output directory), then marks DIR/status.toml "incomplete", runs, and marks the result.
 #include <cstdio>
 #include <filesystem>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <H5Cpp.h>
 #include <fmt/format.h>
 
 #include "pbm/integrator.hpp"
 #include "pipeline/case/case.hpp"
 #include "pipeline/case/schema.hpp"
+#include "pipeline/case/units.hpp"
 #include "pipeline/run/cfd_case.hpp"
+#include "pipeline/run/output_dir.hpp"
 #include "pipeline/run/run_cfd.hpp"
 #include "pipeline/run/run_compartments.hpp"
 #include "pipeline/run/run_pbm.hpp"
+#include "pipeline/run/stop.hpp"
 
 #ifndef HSGSIM_VERSION
 #define HSGSIM_VERSION "0.0.0"
@@ -22,12 +32,64 @@
 
 using namespace hsgsim::pipeline;
 
+namespace {
+
+bool is_chain(const Case& c) { return c.has("cfd") && c.has("compartments") && c.has("pbm"); }
+
+// Everything `check` validates, before any work: the flow scene, the chain's structure and
+// the population balance (in a chain its compartments and the eke kernel's beta0 come from
+// the flow, so the rest of [pbm] is checked on one stand-in compartment with a nominal beta0).
+void check_case(const Case& c, const std::vector<std::string>& sets, bool want_cfd, bool want_pbm) {
+  const bool has_cfd = c.has("cfd"), has_pbm = c.has("pbm");
+  if (want_cfd && has_cfd) (void)cfd_setup(c);
+  if (!want_pbm || !has_pbm) return;
+  if (want_cfd && is_chain(c)) {
+    if (c.has("pbm.compartments") || c.has("pbm.exchange"))
+      throw InputError(fmt::format("{}: with [cfd], [compartments] and [pbm] the compartments come from the flow; remove "
+                                   "[[pbm.compartments]] and [pbm.exchange]",
+                                   c.source()));
+    std::vector<std::string> more = sets;
+    if (c.has("pbm.aggregation") && c.string("pbm.aggregation.kernel") == "eke" && !c.has("pbm.aggregation.rate"))
+      more.emplace_back("pbm.aggregation.rate=1e-12");
+    (void)pbm_setup_checked(Case::from_string(c.text(), c.source(), more));
+  } else {
+    (void)pbm_setup_checked(c);
+  }
+}
+
+// --max-wall: seconds, or a time with a unit ("90 min").
+double parse_max_wall(const std::string& text) {
+  if (text.empty()) return 0.0;
+  Quantity q;
+  try {
+    q = parse_quantity(text);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(fmt::format("--max-wall {}: {}; allowed: a time > 0, e.g. 3600 or \"90 min\"", text.substr(0, 80), e.what()));
+  }
+  if (!(q.dim == Dimension{{0, 0, 1}}) && !(q.dim == Dimension{}))
+    throw InputError(fmt::format("--max-wall {}: not a time; allowed: a time > 0, e.g. 3600 or \"90 min\"", text.substr(0, 80)));
+  if (!(q.value > 0.0)) throw InputError(fmt::format("--max-wall {}: must be > 0 s", text.substr(0, 80)));
+  return q.value;
+}
+
+const char* exit_message(int rc) {
+  switch (rc) {
+    case 0: return "";
+    case 3: return "numerical failure; the last good state is in the *.failed.* files (see stderr)";
+    case 130: return "interrupted";
+    default: return "failed";
+  }
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"hsgsim: granule growth in high-shear granulators (CFD -> compartments -> population balance)"};
   app.set_version_flag("--version", std::string("hsgsim ") + HSGSIM_VERSION);
   app.require_subcommand(1);
   RunOptions opt;
   std::vector<std::string> sets;
+  std::string max_wall;
   app.add_option("--set", sets, "Override a case key: --set pbm.time.end=\"2 min\" (repeatable)")->type_name("KEY=VALUE");
   app.add_flag("-q,--quiet", opt.quiet, "No progress or messages, errors only");
   app.add_flag("-v,--verbose", opt.verbose, "Log the models, coefficients and solver statistics");
@@ -54,6 +116,7 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "Run the whole chain on a case (no CASE: the built-in default case)");
   run->add_option("CASE", case_file, "Case file (TOML)")->check(CLI::ExistingFile);
   run->add_option("--out", out_dir, "Output directory")->required();
+  run->add_option("--restart", opt.restart_dir, "Continue the flow of a transient scene from DIR/checkpoint.h5")->check(CLI::ExistingDirectory);
   auto* check = app.add_subcommand("check", "Validate a case file and exit");
   check->add_option("CASE", case_file, "Case file (TOML)")->required()->check(CLI::ExistingFile);
   auto* schema_cmd = app.add_subcommand("schema", "Print every case key (type, unit, default, range, doc) as markdown");
@@ -62,90 +125,131 @@ int main(int argc, char** argv) {
     sc->add_flag("-q,--quiet", opt.quiet, "No progress or messages");
     sc->add_flag("-v,--verbose", opt.verbose, "Log models, coefficients and solver statistics");
   }
+  for (auto* sc : {pbm, cfd, comp, run})
+    sc->add_option("--max-wall", max_wall,
+                   "Wall-clock limit: the run stops when it is reached, writes its last good state and exits 130 (seconds, or \"90 min\")")
+        ->type_name("TIME");
 
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  std::unique_ptr<OutputDir> out;
+  std::string message;
+  int rc = 1;
   try {
     if (schema_cmd->parsed()) {
       std::fputs(schema_markdown().c_str(), stdout);
       return 0;
     }
+    opt.max_wall_s = parse_max_wall(max_wall);
+    const std::vector<std::string> command_line(argv, argv + argc);
     if (comp->parsed()) {
+      opt.command = "compartments";
       const Case cc = comp_case.empty() ? Case::from_string("", "<no case>", sets) : Case::from_file(comp_case, sets);
       if (!comp_method.empty()) comp_cmd.method = comp_method;
       for (const auto& m : field_maps) {
         const auto eq = m.find('=');
         if (eq == std::string::npos || eq == 0 || eq + 1 == m.size())
-          throw InputError(fmt::format("--field {}: expected TARGET=NAME, e.g. alpha_s=alpha.particles", m));
+          throw InputError(fmt::format("--field {}: expected TARGET=NAME, e.g. alpha_s=alpha.particles", m.substr(0, 80)));
         const std::string target = m.substr(0, eq);
         if (target != "alpha_s" && target != "U_s" && target != "Theta" && target != "beta0")
-          throw InputError(fmt::format("--field {}: unknown target '{}'; allowed: alpha_s, U_s, Theta, beta0", m, target));
+          throw InputError(fmt::format("--field {}: unknown target '{}'; allowed: alpha_s, U_s, Theta, beta0", m.substr(0, 80), target.substr(0, 80)));
         comp_cmd.rename[target] = m.substr(eq + 1);
       }
       opt.out_dir = out_dir;
-      return run_compartments(cc, comp_cmd, opt);
-    }
-    const Case c = case_file.empty() ? Case::from_string(default_case_text(), "<built-in default case>", sets)
-                                     : Case::from_file(case_file, sets);
-    const bool has_cfd = c.has("cfd"), has_pbm = c.has("pbm");
-    if (check->parsed()) {
-      if (!has_cfd && !has_pbm && !c.has("compartments"))
-        throw InputError(fmt::format("{}: the case has none of [cfd], [compartments], [pbm]; nothing to check", c.source()));
-      if (has_cfd) (void)cfd_setup(c);
-      if (has_pbm && has_cfd && c.has("compartments")) {
-        // the chain: the compartments (and the eke kernel's beta0) come from the flow, so the
-        // rest of [pbm] is checked on one stand-in compartment with a nominal beta0
-        if (c.has("pbm.compartments") || c.has("pbm.exchange"))
-          throw InputError(fmt::format("{}: with [cfd], [compartments] and [pbm] the compartments come from the flow; remove "
-                                       "[[pbm.compartments]] and [pbm.exchange]", c.source()));
-        std::vector<std::string> more = sets;
-        if (c.has("pbm.aggregation") && c.string("pbm.aggregation.kernel") == "eke" && !c.has("pbm.aggregation.rate"))
-          more.emplace_back("pbm.aggregation.rate=1e-12");
-        (void)pbm_setup_checked(Case::from_string(c.text(), c.source(), more));
-      } else if (has_pbm) {
-        (void)pbm_setup_checked(c);
+      out = std::make_unique<OutputDir>(out_dir, command_line);
+      const StopGuard guard(opt.max_wall_s);
+      out->mark_running();
+      rc = run_compartments(cc, comp_cmd, opt);
+    } else {
+      const Case c = case_file.empty() ? Case::from_string(default_case_text(), "<built-in default case>", sets)
+                                       : Case::from_file(case_file, sets);
+      const bool has_cfd = c.has("cfd"), has_pbm = c.has("pbm");
+      if (check->parsed()) {
+        if (!has_cfd && !has_pbm && !c.has("compartments"))
+          throw InputError(fmt::format("{}: the case has none of [cfd], [compartments], [pbm]; nothing to check", c.source()));
+        check_case(c, sets, true, true);
+        if (!opt.quiet) std::printf("%s: ok\n", c.source().c_str());
+        return 0;
       }
-      if (!opt.quiet) std::printf("%s: ok\n", c.source().c_str());
-      return 0;
-    }
-    opt.out_dir = out_dir;
-    if (cfd->parsed()) {
-      if (!has_cfd) throw InputError(fmt::format("{}: hsgsim cfd needs a [cfd] table (cfd.scene = ...)", c.source()));
-      return run_cfd_case(c, opt);
-    }
-    if (pbm->parsed()) return run_pbm_case(c, opt);
-    // run: the chain as far as the case goes (today: the flow scene, then the PBM on the
-    // case's compartments; the compartments from the flow are the next issue)
-    if (!has_cfd && !has_pbm) throw InputError(fmt::format("{}: the case has neither [cfd] nor [pbm]; nothing to run", c.source()));
-    if (has_cfd) {
-      const int rc = run_cfd_case(c, opt);
-      if (rc != 0 || !has_pbm) return rc;
-      if (c.has("compartments")) {
-        // the chain: the flow's compartments (DIR/network.h5), then the PBM on them
-        if (c.has("pbm.compartments") || c.has("pbm.exchange"))
-          throw InputError(fmt::format("{}: with [cfd], [compartments] and [pbm] the compartments come from the flow; remove "
-                                       "[[pbm.compartments]] and [pbm.exchange]", c.source()));
-        CompartmentsCommand chain;
-        chain.snapshots = {(std::filesystem::path(opt.out_dir) / "flow.h5").string()};
-        const int rc2 = run_compartments(c, chain, opt);
-        if (rc2 != 0) return rc2;
-        std::vector<std::string> more = sets;
-        more.push_back(fmt::format("pbm.exchange.network=\"{}\"", std::filesystem::absolute(std::filesystem::path(opt.out_dir) / "network.h5").string()));
-        return run_pbm_case(Case::from_string(c.text(), c.source(), more), opt);
+      // 1. everything that can be checked before any work
+      if (cfd->parsed()) {
+        opt.command = "cfd";
+        if (!has_cfd) throw InputError(fmt::format("{}: hsgsim cfd needs a [cfd] table (cfd.scene = ...)", c.source()));
+        check_case(c, sets, true, false);
+      } else if (pbm->parsed()) {
+        opt.command = "pbm";
+        if (!has_pbm) throw InputError(fmt::format("{}: hsgsim pbm needs a [pbm] table", c.source()));
+        check_case(c, sets, false, true);
+      } else {
+        opt.command = "run";
+        if (!has_cfd && !has_pbm) throw InputError(fmt::format("{}: the case has neither [cfd] nor [pbm]; nothing to run", c.source()));
+        if (!opt.restart_dir.empty() && !has_cfd)
+          throw InputError(fmt::format("--restart {}: the case {} has no [cfd] flow to continue", opt.restart_dir, c.source()));
+        check_case(c, sets, true, true);
       }
+      // 2. the output directory, then the work
+      opt.out_dir = out_dir;
+      out = std::make_unique<OutputDir>(out_dir, command_line);
+      const StopGuard guard(opt.max_wall_s);
+      out->mark_running();
+      if (cfd->parsed()) {
+        rc = run_cfd_case(c, opt);
+      } else if (pbm->parsed()) {
+        rc = run_pbm_case(c, opt);
+      } else if (!has_cfd) {
+        rc = run_pbm_case(c, opt);
+      } else {
+        // run: the flow, then (a chain) its compartments (DIR/network.h5) and the PBM on them
+        rc = run_cfd_case(c, opt);
+        if (rc == 0 && has_pbm) {
+          if (c.has("compartments")) {
+            CompartmentsCommand chain;
+            chain.snapshots = {(std::filesystem::path(opt.out_dir) / "flow.h5").string()};
+            rc = run_compartments(c, chain, opt);
+            if (rc == 0) {
+              std::vector<std::string> more = sets;
+              more.push_back(fmt::format("pbm.exchange.network=\"{}\"",
+                                         std::filesystem::absolute(std::filesystem::path(opt.out_dir) / "network.h5").string()));
+              rc = run_pbm_case(Case::from_string(c.text(), c.source(), more), opt);
+            }
+          } else {
+            rc = run_pbm_case(c, opt);
+          }
+        }
+      }
+      if (rc == 130) message = stop_text();
     }
-    return run_pbm_case(c, opt);
+    if (message.empty()) message = exit_message(rc);
   } catch (const InputError& e) {
     std::fprintf(stderr, "hsgsim: error: %s\n", e.what());
-    return 2;
+    rc = 2;
+    message = e.what();
   } catch (const hsgsim::pbm::SolverError& e) {
     std::fprintf(stderr, "hsgsim: numerical failure: %s\n", e.what());
-    return 3;
+    rc = 3;
+    message = e.what();
+  } catch (const std::filesystem::filesystem_error& e) {
+    // a file the user named cannot be read, or an output cannot be written
+    message = fmt::format("cannot {} {}: {}", std::string(e.what()).find("write") != std::string::npos ? "write" : "access", e.path1().string(),
+                          e.code().message());
+    std::fprintf(stderr, "hsgsim: error: %s (%s)\n", message.c_str(), e.what());
+    rc = 2;
+  } catch (const H5::Exception& e) {
+    message = fmt::format("HDF5: {} ({})", e.getDetailMsg(), e.getFuncName());
+    std::fprintf(stderr, "hsgsim: internal error: %s\n", message.c_str());
+    rc = 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hsgsim: internal error: %s\n", e.what());
-    return 1;
+    rc = 1;
+    message = std::string("internal error: ") + e.what();
+  } catch (...) {
+    std::fprintf(stderr, "hsgsim: internal error: an unknown exception\n");
+    rc = 1;
+    message = "internal error: an unknown exception";
   }
+  if (out) out->finish(rc, message);
+  return rc;
 }

@@ -9,7 +9,40 @@
 
 namespace hsgsim::pipeline {
 
+namespace {
+// What a message echoes of a user's value: at most this many characters (a key holding a
+// 5 MB array must not write megabytes to stderr).
+constexpr std::size_t kShowMax = 80;
+
+// s cut to kShowMax characters; `total`: the length to report (of the value s was made from)
+std::string cut(std::string s, std::size_t total = 0) {
+  if (total == 0) total = s.size();
+  if (s.size() <= kShowMax && total == s.size()) return s;
+  std::size_t k = std::min(s.size(), kShowMax - 3);
+  while (k > 0 && k < s.size() && (static_cast<unsigned char>(s[k]) & 0xC0) == 0x80) --k;  // not inside a UTF-8 character
+  return fmt::format("{}... ({} characters)", s.substr(0, k), total);
+}
+}  // namespace
+
 std::string show(const toml::node& n) {
+  // one line: toml++ prints arrays over several lines
+  std::string s = show_full(n), o;
+  o.reserve(std::min<std::size_t>(s.size(), 4 * kShowMax));
+  bool space = false;
+  for (const char ch : s) {
+    if (o.size() > 4 * kShowMax) break;
+    if (ch == '\n' || ch == '\r' || ch == ' ' || ch == '\t') {
+      space = true;
+      continue;
+    }
+    if (space && !o.empty() && o.back() != '[' && o.back() != '{') o += ' ';
+    space = false;
+    o += ch;
+  }
+  return o.size() > kShowMax || s.size() > 4 * kShowMax ? cut(std::move(o), s.size()) : o;
+}
+
+std::string show_full(const toml::node& n) {
   std::ostringstream os;
   if (const auto* s = n.as_string()) os << '"' << s->get() << '"';
   else if (const auto* a = n.as_array()) os << *a;
@@ -45,7 +78,7 @@ Case Case::from_string(const std::string& text, const std::string& source, const
 void Case::apply_override(const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw InputError(fmt::format("--set {}: expected key.path=value", assignment));
+    throw InputError(fmt::format("--set {}: expected key.path=value", cut(assignment)));
   const std::string path = assignment.substr(0, eq), value = assignment.substr(eq + 1);
   toml::table parsed;
   try {
@@ -58,7 +91,7 @@ void Case::apply_override(const std::string& assignment) {
   for (;;) {
     const auto dot = path.find('.', start);
     const std::string part = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-    if (part.empty()) throw InputError(fmt::format("--set {}: empty key in '{}'", assignment, path));
+    if (part.empty()) throw InputError(fmt::format("--set {}: empty key in '{}'", cut(assignment), cut(path)));
     if (dot == std::string::npos) {
       t->insert_or_assign(part, *parsed.get("v"));
       break;
@@ -69,8 +102,8 @@ void Case::apply_override(const std::string& assignment) {
       next = t->get(part);
     }
     if (!next->is_table())
-      throw InputError(fmt::format("--set {}: '{}' is not a table (set keys inside arrays of tables in the case file)", assignment,
-                                   path.substr(0, dot)));
+      throw InputError(fmt::format("--set {}: '{}' is not a table (set keys inside arrays of tables in the case file)", cut(assignment),
+                                   cut(path.substr(0, dot))));
     t = next->as_table();
     start = dot + 1;
   }
@@ -85,8 +118,8 @@ std::string Case::where(const toml::node* n) const {
 }
 
 InputError Case::error_at(const toml::node* n, const std::string& label, const std::string& message) const {
-  if (n) return InputError(fmt::format("{}: {} = {}: {}", where(n), label, show(*n), message));
-  return InputError(fmt::format("{}: {}: {}", source_, label, message));
+  if (n) return InputError(fmt::format("{}: {} = {}: {}", where(n), cut(label), show(*n), message));
+  return InputError(fmt::format("{}: {}: {}", source_, cut(label), message));
 }
 
 InputError Case::error(const std::string& path, const std::string& message) const { return error_at(node(path), path, message); }

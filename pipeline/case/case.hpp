@@ -70,7 +70,9 @@ class Case {
   std::vector<std::string> overridden_;  // paths set on the command line
 };
 
-//! The value of a node as the user wrote it, for messages.
+//! The value of a node as the user wrote it, for messages: cut to 80 characters.
 std::string show(const toml::node& n);
+//! The whole value.
+std::string show_full(const toml::node& n);
 
 }  // namespace hsgsim::pipeline

@@ -285,7 +285,10 @@ std::size_t distance(const std::string& a, const std::string& b) {
 }
 }  // namespace
 
-std::string nearest_key(const std::string& path) {
+std::string nearest_key(const std::string& path_in) {
+  // the edit distance costs |a| |b|: a key longer than any in the schema by far is compared
+  // by its beginning (a hostile 5 MB key must not take minutes)
+  const std::string path = path_in.substr(0, 128);
   std::string best;
   std::size_t bd = std::string::npos;
   for (const auto& k : schema()) {

@@ -1,8 +1,18 @@
 #include "pipeline/report/plots.hpp"
 
+#include <cerrno>
+#include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <thread>
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <fmt/format.h>
 
@@ -10,22 +20,122 @@
 #define HSGSIM_SCRIPTS_DIR "scripts"
 #endif
 
+extern char** environ;
+
 namespace hsgsim::pipeline {
 
+namespace fs = std::filesystem;
+
+std::string find_script(const std::string& script) {
+  std::vector<fs::path> dirs;
+  if (const char* env = std::getenv("HSGSIM_SCRIPTS_DIR"); env && *env) dirs.emplace_back(env);
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) dirs.push_back(exe.parent_path().parent_path() / "share" / "hsgsim" / "scripts");
+  dirs.emplace_back(HSGSIM_SCRIPTS_DIR);
+  for (const auto& d : dirs) {
+    const fs::path p = d / script;
+    if (fs::is_regular_file(p, ec)) return p.string();
+  }
+  return {};
+}
+
+ChildResult run_child(const std::vector<std::string>& argv, double timeout_s) {
+  ChildResult r;
+  if (argv.empty()) {
+    r.error = "no program";
+    return r;
+  }
+  std::vector<char*> args;
+  args.reserve(argv.size() + 1);
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+
+  posix_spawn_file_actions_t fa;
+  posix_spawnattr_t at;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawnattr_init(&at);
+  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+  // own process group (a terminal's Ctrl-C goes to hsgsim only); default signal dispositions
+  // and an empty mask in the child, whatever hsgsim had installed
+  sigset_t def, none;
+  sigemptyset(&def);
+  sigaddset(&def, SIGINT);
+  sigaddset(&def, SIGTERM);
+  sigaddset(&def, SIGPIPE);
+  sigemptyset(&none);
+  posix_spawnattr_setpgroup(&at, 0);
+  posix_spawnattr_setsigdefault(&at, &def);
+  posix_spawnattr_setsigmask(&at, &none);
+  posix_spawnattr_setflags(&at, static_cast<short>(POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK));
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, args[0], &fa, &at, args.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  posix_spawnattr_destroy(&at);
+  if (rc != 0) {
+    r.error = std::strerror(rc);
+    return r;
+  }
+  r.started = true;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                                 std::chrono::duration<double>(timeout_s));
+  int st = 0;
+  for (;;) {
+    const pid_t w = waitpid(pid, &st, WNOHANG);
+    if (w == pid) break;
+    if (w < 0 && errno != EINTR) {
+      r.error = std::strerror(errno);
+      return r;
+    }
+    if (std::chrono::steady_clock::now() >= deadline) {
+      kill(-pid, SIGKILL);
+      while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {
+      }
+      r.timed_out = true;
+      return r;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (WIFEXITED(st)) {
+    r.exited = true;
+    r.status = WEXITSTATUS(st);
+  }
+  return r;
+}
+
 bool run_plot(const std::string& script, const std::vector<std::string>& inputs, const std::vector<std::string>& outputs, bool quiet) {
-  std::string cmd = fmt::format("/usr/bin/python3 '{}/{}'", HSGSIM_SCRIPTS_DIR, script);
-  for (const auto& i : inputs) cmd += fmt::format(" '{}'", i);
-  for (const auto& o : outputs) cmd += fmt::format(" '{}.tmp.png'", o);
-  cmd += " > /dev/null 2>&1";
-  bool ok = std::system(cmd.c_str()) == 0;
+  constexpr const char* python = "/usr/bin/python3";
+  constexpr double limit_s = 300.0;  // a first matplotlib run builds its font cache
+  const std::string path = find_script(script);
+  std::string why;
+  bool ok = false;
+  if (path.empty()) {
+    why = fmt::format("{} not found (set HSGSIM_SCRIPTS_DIR to the folder of hsgsim's scripts)", script);
+  } else {
+    // -I: isolated (no PYTHON* variables, no user site): Debian's own modules only
+    std::vector<std::string> argv = {python, "-I", path};
+    for (const auto& i : inputs) argv.push_back(i);
+    for (const auto& o : outputs) argv.push_back(o + ".tmp.png");
+    const ChildResult c = run_child(argv, limit_s);
+    ok = c.exited && c.status == 0;
+    if (!c.started) why = fmt::format("cannot start {}: {}", python, c.error);
+    else if (c.timed_out) why = fmt::format("{} took longer than {:g} s and was stopped", script, limit_s);
+    else if (!ok) why = fmt::format("{} failed", script);
+  }
   for (const auto& o : outputs) {
     std::error_code ec;
-    if (ok) std::filesystem::rename(o + ".tmp.png", o, ec);
-    else std::filesystem::remove(o + ".tmp.png", ec);
-    ok = ok && !ec;
+    if (ok) fs::rename(o + ".tmp.png", o, ec);
+    else fs::remove(o + ".tmp.png", ec);
+    if (ok && ec) {
+      ok = false;
+      why = fmt::format("cannot write {}: {}", o, ec.message());
+    }
   }
   if (!ok && !quiet)
-    std::fprintf(stderr, "hsgsim: warning: %s did not write its plots (needs /usr/bin/python3 with matplotlib and h5py)\n", script.c_str());
+    std::fprintf(stderr, "hsgsim: warning: no plot: %s (plots need /usr/bin/python3 with matplotlib and h5py); the data files are written\n",
+                 why.c_str());
   return ok;
 }
 

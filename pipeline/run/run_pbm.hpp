@@ -13,6 +13,7 @@ struct RunOptions {
   std::string out_dir;
   bool quiet = false, verbose = false;
   std::string restart_dir;  //!< cfd transient scenes: continue from DIR/checkpoint.h5
+  std::string command = "cfd";  //!< the subcommand that runs (for messages: "continue with hsgsim <command> ... --restart")
   double max_wall_s = 0.0;  //!< --max-wall: the run's wall-clock limit [s] (0: none); see run/stop.hpp
 };
 

@@ -28,3 +28,8 @@ foreach(chain couette_granulation disc_impeller_granulation)
   add_test(NAME cli.check_${chain} COMMAND hsgsim check ${PROJECT_SOURCE_DIR}/cases/${chain}.toml)
   set_tests_properties(cli.check_${chain} PROPERTIES LABELS "e2e")
 endforeach()
+# Hostile command lines: a quote in --out runs nothing, unusable --out refused before work,
+# no empty directories, status.toml, the chain checked before the flow, a case over 64 KiB.
+add_test(NAME cli.hardening COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hardening_cli.sh $<TARGET_FILE:hsgsim>
+         ${PROJECT_SOURCE_DIR}/cases ${CMAKE_CURRENT_BINARY_DIR}/hardening)
+set_tests_properties(cli.hardening PROPERTIES LABELS "e2e")

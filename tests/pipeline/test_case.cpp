@@ -119,3 +119,26 @@ TEST(Case, DefaultCaseIsValid) {
   EXPECT_EQ(s.nucleation.size(), 1u);
   EXPECT_EQ(s.growth.size(), 2u);
 }
+
+TEST(Case, EchoedValuesAreCut) {
+  // an unknown key holding a 5 MB array: the message names the key and shows 80 characters
+  std::string big = "huge = [";
+  for (int i = 0; i < 500000; ++i) big += "1.2345678, ";
+  big += "0]\n";
+  const std::string m = message(std::string(kBase) + big);  // the last table of kBase is [pbm.aggregation]
+  expect_has(m, "pbm.aggregation.huge = [1.2345678, 1.2345678,");
+  expect_has(m, "characters)");
+  EXPECT_LT(m.size(), 400u) << m.substr(0, 400);
+  // a --set with a long value is cut too
+  const std::string m2 = message(kBase, {std::string("pbm.time.end=") + std::string(100000, 'x')});
+  EXPECT_LT(m2.size(), 400u) << m2.substr(0, 400);
+  expect_has(m2, "pbm.time.end");
+}
+
+TEST(Case, AnUnknownKeyOfMegabytesIsAnsweredQuickly) {
+  // the nearest-key suggestion compares the key's beginning only
+  const std::string key(2000000, 'k');
+  const std::string m = message(std::string(kBase) + "[pbm.solver]\n" + key + " = 1\n");
+  expect_has(m, "unknown key");
+  EXPECT_LT(m.size(), 600u);
+}

@@ -43,3 +43,26 @@ TEST(Units, SpellsDimensions) {
   EXPECT_EQ(parse_unit("m3/(kg s)").dim.str(), "m3/(kg s)");
   EXPECT_EQ(parse_unit("kg/m3").dim.str(), "kg/m3");
 }
+
+TEST(Units, MicrosecondsAsTheSchemaWritesThem) {
+  expect("10 us", 1e-5, Dimension{{0, 0, 1}});
+  expect("10 µs", 1e-5, Dimension{{0, 0, 1}});
+}
+
+TEST(Units, TheWholeStringIsRead) {
+  // a power is digits with at most one decimal point; anything after it is an error
+  for (const char* bad : {"1.3 mm1.0.9", "1.3 mm1.", "1 m^", "1 m2..5", "2 s-", "1 m1234567", "1 mm 5"})
+    EXPECT_THROW((void)parse_quantity(bad), std::invalid_argument) << bad;
+  expect("2 m^3", 2, Dimension{{0, 3, 0}});
+  expect("1 s-1", 1, Dimension{{0, 0, -1}});
+}
+
+TEST(Units, AValueThatOverflowsInSIIsRejected) {
+  EXPECT_THROW((void)parse_quantity("1e300 h3"), std::invalid_argument);  // 1e300 * 3600^3 s3 is not finite
+  try {
+    (void)parse_quantity("1e306 h");  // 3.6e309 s
+    FAIL() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("not a finite quantity in SI"), std::string::npos) << e.what();
+  }
+}
