@@ -1,5 +1,6 @@
 #include "cfd/scenes/transient.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -18,9 +19,18 @@ void TransientControl::validate() const {
     throw std::invalid_argument(fmt::format("transient run: steady_tolerance = {}; allowed: 0 < value < 1", steady_tolerance));
   if (!(average_window >= 0.0) || !std::isfinite(average_window))
     throw std::invalid_argument(fmt::format("transient run: average_window = {} s; allowed: >= 0", average_window));
+  if (sample_interval < end_time / kMaxSamples)
+    throw std::invalid_argument(fmt::format("transient run: sample_interval = {} s; allowed: >= end_time / {:g} = {} s (at most {:g} history rows)",
+                                            sample_interval, kMaxSamples, end_time / kMaxSamples, kMaxSamples));
   if (sample_interval > steady_window / 4)
     throw std::invalid_argument(fmt::format("transient run: sample_interval = {} s; allowed: <= steady_window / 4 = {} s", sample_interval,
                                             steady_window / 4));
+}
+
+double next_on_schedule(double t, double interval) {
+  double next = (std::floor(t / interval) + 1.0) * interval;
+  if (next <= t) next += interval;  // t / interval rounded up to a whole number
+  return next;
 }
 
 HistoryRow measure(const Grid2D& g, const TwoFluidState& s, const StepReport& r, double alpha_bed) {
@@ -82,7 +92,10 @@ TransientEnd run_transient(const TwoFluidSpec& spec, TransientProgress& p, const
   TwoFluid2D solver(spec, p.flow);
   if (p.history.empty()) {
     p.history.push_back(measure(*spec.grid, p.flow, solver.last(), p.alpha_bed));
-    p.next_sample = p.flow.time + c.sample_interval;
+    p.next_sample = next_on_schedule(p.flow.time, c.sample_interval);
+  } else {
+    // a restart: the stored schedule, or the case's if its sample_interval is now shorter
+    p.next_sample = std::min(p.next_sample, next_on_schedule(p.flow.time, c.sample_interval));
   }
   // the averages are kept as time integrals while running; divided at the end
   auto finish = [&](TransientEnd e) {
@@ -98,6 +111,7 @@ TransientEnd run_transient(const TwoFluidSpec& spec, TransientProgress& p, const
       return TransientEnd::interrupted;
     }
     StepReport r;
+    const double t_before = solver.state().time;
     try {
       r = solver.step(c.end_time);
     } catch (const TwoFluidFailure&) {
@@ -105,6 +119,12 @@ TransientEnd run_transient(const TwoFluidSpec& spec, TransientProgress& p, const
       throw;
     }
     const TwoFluidState& s = solver.state();
+    if (!(s.time > t_before)) {
+      p.flow = s;
+      throw TwoFluidFailure(fmt::format("at t = {} s the step dt = {} s (limit {}) no longer advances the time (below its resolution); "
+                                        "a larger dt_min (or dt_max) is needed",
+                                        t_before, r.dt, r.limit));
+    }
     p.linear_iterations += r.linear_iterations;
     p.direct_solves += r.direct_solves;
     if (p.steady_time >= 0.0 && c.average_window > 0.0) accumulate(p.averages, s, r.dt);
@@ -113,8 +133,15 @@ TransientEnd run_transient(const TwoFluidSpec& spec, TransientProgress& p, const
       row.linear_iterations = p.linear_iterations;
       row.direct_solves = p.direct_solves;
       p.history.push_back(row);
-      if (hooks.on_sample) hooks.on_sample(row, solver);
-      while (p.next_sample <= s.time) p.next_sample += c.sample_interval;
+      p.next_sample = next_on_schedule(s.time, c.sample_interval);
+      if (hooks.on_sample) {
+        try {
+          hooks.on_sample(row, solver);
+        } catch (...) {
+          p.flow = s;  // the progress stays one consistent state for the caller's checkpoint
+          throw;
+        }
+      }
       if (p.steady_time < 0.0 && s.time >= 2.0 * c.steady_window) {
         const double W = c.steady_window, t = s.time;
         const double t1 = window_mean(p.history, t - W, t, true, c.drive), t0 = window_mean(p.history, t - 2 * W, t - W, true, c.drive);

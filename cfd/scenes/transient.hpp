@@ -22,15 +22,23 @@ namespace hsgsim::cfd {
 
 struct TransientControl {
   double end_time = 2.0;          //!< [s]
-  double sample_interval = 1e-3;  //!< history rows [s]
+  double sample_interval = 1e-3;  //!< history rows [s], at k sample_interval; >= end_time / kMaxSamples
   double steady_window = 0.1;     //!< W [s]
   double steady_tolerance = 0.01; //!< [-]
   double average_window = 0.1;    //!< [s]; 0: no averaging
   bool stop_when_steady = true;
   Side drive = Side::south;       //!< the driving wall (its torque is the steady-state signal)
 
+  //! The most history rows a run may ask for (end_time / sample_interval): a smaller interval
+  //! would not be a finer history (one row per step at most) but a run that never ends.
+  static constexpr double kMaxSamples = 1e6;
+
   void validate() const;  //!< std::invalid_argument naming the value
 };
+
+//! The first point k interval (k a whole number) after t: the schedule of samples and
+//! snapshots, O(1) and the same however the run was cut into restarts.
+[[nodiscard]] double next_on_schedule(double t, double interval);
 
 struct HistoryRow {
   double time = 0, dt = 0;
@@ -64,14 +72,15 @@ struct TransientProgress {
 
 struct TransientHooks {
   std::function<void(const HistoryRow&, const TwoFluid2D&)> on_sample;  //!< progress, snapshots
-  std::function<bool()> stop_requested;                  //!< SIGINT / SIGTERM
+  std::function<bool()> stop_requested;                  //!< SIGINT / SIGTERM / a wall-clock limit: asked before every step
   std::function<void(const TransientProgress&)> checkpoint;
   long checkpoint_every = 0;                              //!< steps; 0: none
 };
 
 enum class TransientEnd { steady, end_time, interrupted };
 
-//! Runs from `p` (updated in place); throws TwoFluidFailure with `p` the last good state.
+//! Runs from `p` (updated in place); throws TwoFluidFailure with `p` the last good state (also
+//! when a step no longer advances the time: dt below the resolution of t).
 TransientEnd run_transient(const TwoFluidSpec& spec, TransientProgress& p, const TransientControl& c, const TransientHooks& hooks);
 
 //! The history row of a state (what run_transient samples).

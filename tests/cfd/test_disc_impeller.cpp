@@ -140,12 +140,16 @@ TEST(DiscImpeller, TorqueFittedPlateMatchesTheMeasuredTorque) {
 }
 
 // Extremes of the thesis' Table 9.1 and beyond: restitution 0.46 / 0.99, a bed at 0.62
-// (alpha_max 0.63), 100 and 3000 rpm, d = 0.855 / 1.855 mm. Each gives finite fields with
-// 0 <= alpha < alpha_max after 0.05 s from rest, or a failure that names cell, field and time
-// with the last good state kept (none of these fails today).
+// (alpha_max 0.63), 100 and 3000 rpm, d = 0.855 / 1.855 mm. Each of these runs today to the
+// end time (0.05 s from rest, 89 .. 175 steps) with finite fields and 0 <= alpha < alpha_max,
+// and must go on doing so: a throw is a failure of the test. One case is made to fail (a
+// demanded dt_min of 1 ms, above the packing-limited step of the dense bed): it must fail by
+// a TwoFluidFailure naming the limit, the cell and the time, with the last good state kept.
 struct Extreme {
   const char* name;
   double restitution, bed_alpha, rpm, diameter;
+  double dt_min = 1e-10;            // [s]; dt_initial is at least this
+  const char* failure = nullptr;    // the expected failure's message fragment; null: it runs to the end
 };
 class DiscExtremes : public ::testing::TestWithParam<Extreme> {};
 
@@ -163,6 +167,8 @@ TEST_P(DiscExtremes, FiniteBoundedFieldsOrANamedFailure) {
   s.cells_z = 16;
   s.bed_alpha = x.bed_alpha;
   DiscImpellerSetup d = make_disc_impeller(s, cl, Gas{});
+  d.flow.dt_min = x.dt_min;
+  d.flow.dt_initial = std::max(d.flow.dt_initial, x.dt_min);
   TransientProgress p;
   p.flow = d.initial;
   p.alpha_bed = x.bed_alpha;
@@ -170,13 +176,29 @@ TEST_P(DiscExtremes, FiniteBoundedFieldsOrANamedFailure) {
   c.end_time = 0.05;
   c.sample_interval = 1e-3;
   c.steady_window = 0.02;
-  try {
-    (void)run_transient(d.flow, p, c, {});
-  } catch (const TwoFluidFailure& f) {
-    const std::string w = f.what();
-    std::printf("%s: failed: %s\n", x.name, w.c_str());
-    EXPECT_NE(w.find("cell"), std::string::npos) << w;
-    EXPECT_NE(w.find("t = "), std::string::npos) << w;
+  if (x.failure) {
+    try {
+      (void)run_transient(d.flow, p, c, {});
+      FAIL() << x.name << ": ran to t = " << p.flow.time << " s, expected a failure with '" << x.failure << "'";
+    } catch (const TwoFluidFailure& f) {
+      const std::string w = f.what();
+      std::printf("%s: failed as expected: %s\n", x.name, w.c_str());
+      EXPECT_NE(w.find(x.failure), std::string::npos) << w;
+      EXPECT_NE(w.find("cell"), std::string::npos) << w;
+      EXPECT_NE(w.find("t = "), std::string::npos) << w;
+    }
+    EXPECT_LT(p.flow.time, c.end_time);  // the last good state, before the end
+  } else {
+    TransientEnd end = TransientEnd::interrupted;
+    try {
+      end = run_transient(d.flow, p, c, {});
+    } catch (const TwoFluidFailure& f) {
+      FAIL() << x.name << ": this case runs to the end today, but failed: " << f.what();
+    }
+    EXPECT_NE(end, TransientEnd::interrupted);
+    EXPECT_NEAR(p.flow.time, c.end_time, 1e-12) << x.name;
+    EXPECT_GE(p.flow.step, 50) << x.name;
+    EXPECT_GE(p.history.size(), 50U) << x.name;  // a row every ms
   }
   double amax = 0.0, amin = 1.0;
   for (std::size_t k = 0; k < p.flow.alpha.size(); ++k) {
@@ -185,6 +207,7 @@ TEST_P(DiscExtremes, FiniteBoundedFieldsOrANamedFailure) {
     ASSERT_TRUE(std::isfinite(p.flow.theta[k]) && p.flow.theta[k] > 0.0) << x.name << " cell " << k;
     ASSERT_TRUE(std::isfinite(p.flow.ws[k]) && std::isfinite(p.flow.p[k])) << x.name << " cell " << k;
   }
+  ASSERT_FALSE(p.history.empty());
   const auto& h = p.history.back();
   std::printf("%s: t %.3f s, %ld steps, torque %.4g N m, alpha in [%.3g, %.4f], mean Theta %.3g, packing cells %d\n", x.name, p.flow.time,
               p.flow.step, h.torque[2], amin, amax, h.mean_theta, h.packing_cells);
@@ -197,13 +220,40 @@ INSTANTIATE_TEST_SUITE_P(Table91, DiscExtremes,
                          ::testing::Values(Extreme{"e_0.46", 0.46, 0.58, 800, 1.3e-3}, Extreme{"e_0.99", 0.99, 0.58, 800, 1.3e-3},
                                            Extreme{"bed_alpha_0.62", 0.9, 0.62, 800, 1.3e-3}, Extreme{"rpm_100", 0.9, 0.58, 100, 1.3e-3},
                                            Extreme{"rpm_3000", 0.9, 0.58, 3000, 1.3e-3}, Extreme{"d_0.855mm", 0.9, 0.58, 800, 0.855e-3},
-                                           Extreme{"d_1.855mm", 0.9, 0.58, 800, 1.855e-3}),
+                                           Extreme{"d_1.855mm", 0.9, 0.58, 800, 1.855e-3},
+                                           Extreme{"dt_min_1ms", 0.9, 0.58, 800, 1.3e-3, 1e-3, "below dt_min"}),
                          [](const ::testing::TestParamInfo<Extreme>& i) {
                            std::string n = i.param.name;
                            for (char& ch : n)
                              if (ch == '.') ch = '_';
                            return n;
                          });
+
+// The sampling schedule: the first k interval after t, O(1) however far t is, always after t;
+// and an interval that would ask for more than a million history rows is refused.
+TEST(Transient, ScheduleIsOnePointAfterTheTimeAndBounded) {
+  EXPECT_DOUBLE_EQ(next_on_schedule(0.0, 0.05), 0.05);
+  EXPECT_DOUBLE_EQ(next_on_schedule(0.0499, 0.05), 0.05);
+  EXPECT_DOUBLE_EQ(next_on_schedule(0.05, 0.05), 0.1);
+  EXPECT_DOUBLE_EQ(next_on_schedule(1234.5678, 0.25), 1234.75);
+  for (const double t : {0.1, 0.3, 1.0 / 3.0, 7.0, 1e6})
+    for (const double iv : {1e-3, 0.1, 1.0 / 7.0}) {
+      const double n = next_on_schedule(t, iv);
+      EXPECT_GT(n, t) << t << " " << iv;
+      EXPECT_LE(n, t + iv * (1.0 + 1e-9)) << t << " " << iv;
+    }
+  TransientControl c;
+  c.end_time = 2.0;
+  c.sample_interval = 1e-300;
+  try {
+    c.validate();
+    FAIL() << "sample_interval 1e-300 s accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("sample_interval = 1e-300 s; allowed: >= end_time / 1e+06 = 2e-06 s"), std::string::npos) << e.what();
+  }
+  c.sample_interval = 2e-6;
+  EXPECT_NO_THROW(c.validate());
+}
 
 // The measured quantities of a bed at rest, exactly known: a 15 mm bed on 1.875 mm cells has
 // bed height (2 x the solids centroid) 15 mm, its top cell centre at 14.0625 mm is the wall
