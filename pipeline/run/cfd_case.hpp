@@ -4,6 +4,7 @@
 //! model choice and the scene's spec.
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "cfd/models/closures.hpp"
 #include "cfd/scenes/couette.hpp"
@@ -37,7 +38,28 @@ struct CfdSetup {
 };
 
 //! Reads and checks everything the scene needs; the physics modules' own range checks
-//! come back as InputError naming the case file.
+//! come back as InputError naming the case file. Before any work it also checks what the
+//! keys derive (the particle mass, beta0, the closures' stresses, dissipation and drag at the
+//! scene's reference state, the domain's volume): a finite-but-absurd value that makes one
+//! of them non-finite (material.diameter = "1e300 m") is an InputError at the key that causes
+//! it, with what is allowed.
 [[nodiscard]] CfdSetup cfd_setup(const Case& c);
+
+//! The keys that define the flow a transient run computes, for checking a restart: the
+//! material (but material.liquid_density and material.porosity, which only the population
+//! balance reads), the gas, models, friction, walls and mesh, the scene and its own table,
+//! and cfd.transient's cfl, dt_max, dt_initial, dt_min, scheme, theta0, steady_window and
+//! steady_tolerance. Not compared (a restart may change them): cfd.transient.end,
+//! sample_interval, snapshot_interval, checkpoint_every, stop and average_window (when
+//! the run stops, what it records and averages, not the flow), cfd.beta0 (a field derived
+//! from the flow at the end), cfd.solver and cfd.time (other solvers), the tables of the other
+//! scenes, and everything outside material and cfd (compartments, pbm, outputs).
+[[nodiscard]] bool physics_key(const std::string& path, const std::string& scene);
+
+//! The physics keys (physics_key) whose values differ between the case a checkpoint was
+//! written by and the case now: "key: <checkpoint value> in the checkpoint, <value> in the
+//! case" each, values as written (a key not given: its default). Numbers are compared in SI
+//! to 1e-12 relative, so "120 rpm" and "12.566370614359172 1/s" are the same speed.
+[[nodiscard]] std::vector<std::string> physics_differences(const Case& checkpoint_case, const Case& now, const std::string& scene);
 
 }  // namespace hsgsim::pipeline

@@ -14,6 +14,7 @@
 #include "pipeline/report/plots.hpp"
 #include "pipeline/run/cfd_case.hpp"
 #include "pipeline/run/run_transient.hpp"
+#include "pipeline/run/stop.hpp"
 
 
 namespace hsgsim::pipeline {
@@ -42,9 +43,42 @@ double vmean(const std::vector<double>& v, const std::vector<double>& w) {
   return s / sw;
 }
 
+// A steady Couette result near the packing limit, where the frictional pressure diverges
+// (johnson-jackson ~ (alpha_max - alpha)^-q, power ~ (alpha_max - alpha)^-n): when a change of
+// 0.001 in the mean solids fraction would change the solids pressure by more than half, or
+// cells lie in the regularisation band below alpha_max (where the stress follows the
+// numerical regularisation width), the result follows the law's divergence rather than the
+// material. "" or the warning, naming the cause and the values.
+std::string packing_warning(const cfd::CouetteResult& r, const cfd::Closures& cl, bool annular) {
+  const cfd::Material& m = cl.material();
+  const auto& P = r.profile;
+  const double a = r.mean_alpha, dalpha = 1e-3;
+  const double p_mean = vmean(P.p, P.volume);
+  const double nf = cl.friction().pressure(a), slope = cl.friction().pressure_derivative(a);
+  const double change = p_mean > 0.0 ? slope * dalpha / p_mean : 0.0;
+  if (!(change > 0.5) && r.regularised_cells == 0) return "";
+  const auto& fp = cl.choice().friction_params;
+  std::string w = fmt::format("mean alpha {:.6g} is {:.3g} below packing_limit {:.6g}, where the frictional pressure ({} law) diverges: "
+                              "N_f = {:.4g} Pa, and a change of 0.001 in the mean alpha changes the solids pressure by {:.3g} %",
+                              a, m.packing_limit - a, m.packing_limit, fp.pressure_law, nf, 100.0 * change);
+  if (r.regularised_cells > 0)
+    w += fmt::format("; {} of {} cells lie in the regularisation band (cfd.friction.regularisation = {:g}), where the stress follows that numerical width",
+                     r.regularised_cells, P.x.size(), fp.width);
+  return w + fmt::format("; the torque {:.4g} {} is dominated by this divergence: it depends on mean_alpha more than on the material", r.torque,
+                         annular ? "N m per m of height" : "Pa");
+}
+
+// A signal or the wall-clock limit during a steady solve (which has no state worth keeping
+// before it converges): nothing is written, exit 130.
+int stopped(const char* what, const RunOptions& opt) {
+  std::fprintf(stderr, "hsgsim: %s during the %s; no outputs written to %s\n", stop_text().c_str(), what, opt.out_dir.c_str());
+  return 130;
+}
+
 }  // namespace
 
 int run_cfd_case(const Case& c, const RunOptions& opt) {
+  const StopGuard stop_guard(opt.max_wall_s);  // for direct callers; inside the CLI's guard a no-op
   CfdSetup setup = cfd_setup(c);
   const cfd::Closures& cl = *setup.closures;
   std::filesystem::create_directories(opt.out_dir);
@@ -82,9 +116,13 @@ int run_cfd_case(const Case& c, const RunOptions& opt) {
     } catch (const std::invalid_argument& e) {
       throw InputError(fmt::format("{}: {}", c.source(), e.what()));
     }
+    if (stop_requested()) return stopped("steady Couette solve", opt);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const std::string warning = packing_warning(r, cl, annular);
+    if (!warning.empty()) std::fprintf(stderr, "hsgsim: warning: %s\n", warning.c_str());
     const cfd::FlowField ff = cfd::couette_flow_field(s, r, cl);
-    write_atomically((dir / "flow.h5").string(), [&](const std::string& p) { write_flow_h5(p, ff, c.text(), "complete"); });
+    const std::string status = warning.empty() ? "complete" : "complete; warning: " + warning;
+    write_atomically((dir / "flow.h5").string(), [&](const std::string& p) { write_flow_h5(p, ff, c.text(), status); });
     write_atomically((dir / "flow.vtu").string(), [&](const std::string& p) { write_flow_vtu(p, ff, annular); });
     write_text_atomically(dir / "profiles.csv", profiles_csv(s, r));
     const auto& P = r.profile;
@@ -101,7 +139,7 @@ int run_cfd_case(const Case& c, const RunOptions& opt) {
                   *std::max_element(P.alpha.begin(), P.alpha.end()));
       std::printf("hsgsim: %d Newton iterations, %d continuation steps, %.1f ms; outputs in %s (flow.h5, flow.vtu, history.csv, profiles.csv, profiles.png)\n",
                   r.newton.iterations, r.continuation_steps, ms, opt.out_dir.c_str());
-      if (r.regularised_cells > 0)
+      if (r.regularised_cells > 0 && warning.empty())
         std::printf("hsgsim: note: %d cells lie in the regularisation band below packing_limit (field 'regularised')\n", r.regularised_cells);
     }
     return 0;
@@ -114,6 +152,7 @@ int run_cfd_case(const Case& c, const RunOptions& opt) {
     } catch (const std::invalid_argument& e) {
       throw InputError(fmt::format("{}: {}", c.source(), e.what()));
     }
+    if (stop_requested()) return stopped("homogeneous cooling", opt);
     std::string t = "time_s,theta_m2_s2,theta_haff_m2_s2,p_s_Pa\n";
     for (std::size_t i = 0; i < h.time.size(); ++i)
       t += fmt::format("{:.9g},{:.9g},{:.9g},{:.9g}\n", h.time[i], h.theta[i], h.theta_haff[i], h.pressure[i]);
@@ -135,6 +174,7 @@ int run_cfd_case(const Case& c, const RunOptions& opt) {
   } catch (const std::invalid_argument& e) {
     throw InputError(fmt::format("{}: {}", c.source(), e.what()));
   }
+  if (stop_requested()) return stopped("simple-shear solve", opt);
   const cfd::FlowField ff = cfd::uniform_flow_field("simple_shear", st, 0.0, cl, setup.psi, setup.mean_mass);
   write_atomically((dir / "flow.h5").string(), [&](const std::string& p) { write_flow_h5(p, ff, c.text(), "complete"); });
   write_atomically((dir / "flow.vtu").string(), [&](const std::string& p) { write_flow_vtu(p, ff, false); });

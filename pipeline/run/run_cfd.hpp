@@ -8,7 +8,10 @@
 namespace hsgsim::pipeline {
 
 //! Returns the exit code: 0, or 3 after a numerical failure (flow.failed.h5 and
-//! profiles.failed.csv hold the last state, the message names cell, field and residual).
+//! profiles.failed.csv hold the last state, the message names cell, field and residual), or
+//! 130 when a signal or the wall-clock limit stopped it (pipeline/run/stop.hpp; a steady scene
+//! then writes nothing). A steady Couette result near the packing limit, where the friction
+//! law diverges, carries a warning (stderr, and flow.h5's status).
 int run_cfd_case(const Case& c, const RunOptions& opt);
 
 }  // namespace hsgsim::pipeline

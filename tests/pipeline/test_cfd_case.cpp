@@ -1,7 +1,10 @@
 // CFD case files: the issue's example case reads into SI structs, and each bad input of
 // the physics issue (mean alpha >= alpha_max, e > 1 or <= 0, unknown model, inner radius
-// >= outer radius, negative diameter) gets one message naming the line and key.
+// >= outer radius, negative diameter) gets one message naming the line and key; values whose
+// derived quantities overflow and intervals that would never end are refused at their key;
+// the keys a restart compares; a stop during a steady scene writes nothing.
 #include <cmath>
+#include <filesystem>
 #include <numbers>
 
 #include <gtest/gtest.h>
@@ -10,6 +13,8 @@
 
 #include "pipeline/case/case.hpp"
 #include "pipeline/run/cfd_case.hpp"
+#include "pipeline/run/run_cfd.hpp"
+#include "pipeline/run/stop.hpp"
 
 using namespace hsgsim::pipeline;
 
@@ -114,4 +119,115 @@ TEST(CfdCase, DiscImpellerBedAndPlateAreChecked) {
   expect_has(m, "allowed: below 0.8 vessel_height = 0.048 m");
   expect_has(message(disc, {"cfd.disc_impeller.bed_height=\"20 mm\"", "cfd.walls.plate=\"torque-fitted\""}), "cfd.disc_impeller.measured_torque");
   EXPECT_EQ(message(disc, {"cfd.disc_impeller.bed_height=\"20 mm\""}), "");
+}
+
+// A value finite but absurd that makes a derived quantity non-finite is an InputError at its
+// key, before any work: d = 1e300 m (the particle mass and beta0 overflow; it does not fit the
+// gap either), an initial Theta whose dissipation Theta^1.5 overflows, a plate speed whose
+// square does, a gas viscosity that makes the drag infinite.
+TEST(CfdCase, DerivedQuantitiesMustBeFinite) {
+  std::string m = message(kCouette, {"material.diameter=\"1e300 m\""});
+  expect_has(m, "--set: material.diameter = \"1e300 m\"");
+  expect_has(m, "allowed: 0 < d < 0.02 m (the gap, outer_radius - inner_radius)");
+  // a uniform scene has no domain: the derived quantities themselves
+  m = message("[material]\ndiameter = \"1e300 m\"\n[cfd]\nscene = \"simple_shear\"\n");
+  expect_has(m, "cell.toml:2:");
+  expect_has(m, "material.diameter");
+  expect_has(m, "the particle mass rho_s pi d^3 / 6 = inf kg is not finite; allowed: a value for which it is (the default: 1.3 mm)");
+  m = message("[cfd]\nscene = \"homogeneous_cooling\"\n[cfd.models]\ntemperature = \"transport\"\n[cfd.homogeneous_cooling]\ntheta = \"1e300 m2/s2\"\n");
+  expect_has(m, "cell.toml:6:");
+  expect_has(m, "cfd.homogeneous_cooling.theta");
+  expect_has(m, "the collisional dissipation [W/m3] = inf");
+  const std::string disc = "[cfd]\nscene = \"disc_impeller\"\n[cfd.disc_impeller]\nspeed = \"1e300 rpm\"\n";
+  m = message(disc);
+  expect_has(m, "cell.toml:4:");
+  expect_has(m, "cfd.disc_impeller.speed");
+  expect_has(m, "is not finite; allowed: a value for which it is (the default: 800 rpm)");
+  m = message(disc, {"cfd.disc_impeller.speed=\"800 rpm\"", "cfd.transient.theta0=\"1e250 m2/s2\""});
+  expect_has(m, "cfd.transient.theta0");
+  m = message(disc, {"cfd.disc_impeller.speed=\"800 rpm\"", "cfd.gas.viscosity=\"1e306 Pa s\""});
+  expect_has(m, "cfd.gas.viscosity");
+  expect_has(m, "the drag coefficient [kg/(m3 s)] = inf");
+  EXPECT_EQ(message(disc, {"cfd.disc_impeller.speed=\"800 rpm\""}), "");
+}
+
+// Intervals far below the run's length (the issue's 1e-300 s spun forever): rejected at the
+// key with the allowed range; a run of more than 1e12 steps too.
+TEST(CfdCase, TransientIntervalsAreBoundedByTheRun) {
+  const std::string disc = "[cfd]\nscene = \"disc_impeller\"\n[cfd.transient]\nend = \"2 s\"\n";
+  std::string m = message(disc, {"cfd.transient.snapshot_interval=\"1e-300 s\""});
+  expect_has(m, "--set: cfd.transient.snapshot_interval = \"1e-300 s\": allowed: >= end / 100000 = 2e-05 s (at most 100000 snapshots; end = 2 s)");
+  m = message(disc, {"cfd.transient.sample_interval=\"1e-300 s\""});
+  expect_has(m, "cfd.transient.sample_interval = \"1e-300 s\": allowed: >= end / 1e+06 = 2e-06 s (at most 1e+06 history rows; end = 2 s)");
+  m = message(disc, {"cfd.transient.dt_max=\"1e-300 s\""});
+  expect_has(m, "cfd.transient.dt_max = \"1e-300 s\": allowed: >= end / 1e+12 = 2e-12 s");
+  m = message(disc, {"cfd.transient.end=\"1e300 s\""});
+  expect_has(m, "cfd.transient.end = \"1e300 s\": allowed: <= 1e+12 dt_max = 1e+09 s");
+  EXPECT_EQ(message(disc, {"cfd.transient.snapshot_interval=\"2e-5 s\"", "cfd.transient.sample_interval=\"2e-6 s\""}), "");
+}
+
+// The keys a restart compares: the physics (speed, restitution, mesh, models), not when the run
+// stops or what it writes; numbers in SI, so the same speed in other units is the same.
+TEST(CfdCase, PhysicsDifferencesNameTheKeysAndBothValues) {
+  const std::string disc = "[material]\nrestitution = 0.9\n[cfd]\nscene = \"disc_impeller\"\n[cfd.disc_impeller]\nspeed = \"800 rpm\"\n";
+  const Case a = Case::from_string(disc, "a.toml");
+  const Case b = Case::from_string(disc, "b.toml", {"material.restitution=0.8", "cfd.disc_impeller.speed=\"1500 rpm\"", "cfd.mesh.cells_r=9"});
+  const auto d = physics_differences(a, b, "disc_impeller");
+  ASSERT_EQ(d.size(), 3U);
+  EXPECT_EQ(d[0], "material.restitution: 0.9 in the checkpoint, 0.8 in the case");
+  EXPECT_EQ(d[1], "cfd.disc_impeller.speed: \"800 rpm\" in the checkpoint, \"1500 rpm\" in the case");
+  EXPECT_EQ(d[2], "cfd.mesh.cells_r: (not given: 16) in the checkpoint, 9 in the case");
+  // run control, outputs, beta0 and the other scenes' keys may change
+  const Case c = Case::from_string(disc, "c.toml",
+                                   {"cfd.transient.end=\"9 s\"", "cfd.transient.snapshot_interval=\"0.1 s\"", "cfd.transient.sample_interval=\"2 ms\"",
+                                    "cfd.transient.checkpoint_every=10", "cfd.transient.stop=\"end\"", "cfd.transient.average_window=\"1 s\"",
+                                    "cfd.beta0.efficiency=0.5", "cfd.couette.mean_alpha=0.3", "material.porosity=0.2"});
+  EXPECT_EQ(physics_differences(a, c, "disc_impeller"), std::vector<std::string>{});
+  // the same speed in another unit; a default written out is the default
+  const Case e = Case::from_string(disc, "e.toml", {"cfd.disc_impeller.speed=\"83.77580409572781 1/s\"", "cfd.walls.plate=\"johnson-jackson\""});
+  EXPECT_EQ(physics_differences(a, e, "disc_impeller"), std::vector<std::string>{});
+  // the step control and the models do count
+  const Case f = Case::from_string(disc, "f.toml", {"cfd.transient.cfl=0.3", "cfd.models.viscosity=\"syamlal\""});
+  const auto df = physics_differences(a, f, "disc_impeller");
+  ASSERT_EQ(df.size(), 2U);
+  expect_has(df[0], "cfd.models.viscosity: (not given: gidaspow) in the checkpoint, \"syamlal\" in the case");
+  expect_has(df[1], "cfd.transient.cfl: (not given: 0.4) in the checkpoint, 0.3 in the case");
+  EXPECT_FALSE(physics_key("cfd.transient.end", "disc_impeller"));
+  EXPECT_TRUE(physics_key("cfd.transient.dt_max", "disc_impeller"));
+  EXPECT_FALSE(physics_key("cfd.couette.speed", "disc_impeller"));
+  EXPECT_TRUE(physics_key("cfd.couette.speed", "couette"));
+  EXPECT_FALSE(physics_key("pbm.kernel.model", "couette"));
+}
+
+// A stop (signal or wall-clock limit) during a steady scene: exit code 130 and no outputs, for
+// the Couette Newton solve and the uniform scenes alike.
+TEST(CfdCase, AStopDuringASteadySceneWritesNothing) {
+  const auto dir = std::filesystem::temp_directory_path() / "hsgsim_cfd_case_stop";
+  std::string couette = kCouette;  // with conduction: the annulus has a steady profile
+  couette.replace(couette.find("temperature = \"algebraic\""), 25, "temperature = \"transport\"");
+  for (const std::string& text : {couette, std::string("[cfd]\nscene = \"simple_shear\"\n")}) {
+    std::filesystem::remove_all(dir);
+    RunOptions opt;
+    opt.out_dir = dir.string();
+    opt.quiet = true;
+    int rc = -1;
+    {
+      const StopGuard guard;  // the CLI's guard; run_cfd_case's own is then nested
+      request_stop_for_testing(true);
+      rc = run_cfd_case(Case::from_string(text, "cell.toml"), opt);
+      request_stop_for_testing(false);
+    }
+    EXPECT_EQ(rc, 130) << text;
+    EXPECT_FALSE(std::filesystem::exists(dir / "flow.h5")) << text;
+    EXPECT_FALSE(std::filesystem::exists(dir / "history.csv")) << text;
+  }
+  // and without a stop the same cases write their outputs
+  for (const std::string& text : {couette, std::string("[cfd]\nscene = \"simple_shear\"\n")}) {
+    std::filesystem::remove_all(dir);
+    RunOptions opt;
+    opt.out_dir = dir.string();
+    opt.quiet = true;
+    EXPECT_EQ(run_cfd_case(Case::from_string(text, "cell.toml"), opt), 0) << text;
+    EXPECT_TRUE(std::filesystem::exists(dir / "flow.h5")) << text;
+  }
 }
