@@ -1,11 +1,11 @@
 #include "pipeline/run/run_transient.hpp"
 
-#include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <numbers>
+#include <optional>
+#include <sstream>
 
 #include <fmt/format.h>
 
@@ -14,29 +14,11 @@
 #include "pipeline/io/checkpoint_h5.hpp"
 #include "pipeline/io/flow_output.hpp"
 #include "pipeline/report/plots.hpp"
+#include "pipeline/run/stop.hpp"
 
 namespace hsgsim::pipeline {
 
 namespace {
-volatile std::sig_atomic_t g_stop = 0;
-extern "C" void on_signal(int) { g_stop = 1; }
-
-// Installs the SIGINT/SIGTERM handlers for the run's lifetime.
-struct SignalGuard {
-  void (*old_int)(int), (*old_term)(int);
-  SignalGuard() {
-    g_stop = 0;
-    old_int = std::signal(SIGINT, on_signal);
-    old_term = std::signal(SIGTERM, on_signal);
-  }
-  ~SignalGuard() {
-    std::signal(SIGINT, old_int);
-    std::signal(SIGTERM, old_term);
-  }
-  SignalGuard(const SignalGuard&) = delete;
-  SignalGuard& operator=(const SignalGuard&) = delete;
-};
-
 struct Scene {
   std::unique_ptr<cfd::Grid2D> grid;
   cfd::TwoFluidSpec flow;
@@ -121,9 +103,71 @@ std::string pvd(const std::filesystem::path& snaps) {
   for (const auto& [t, n] : items) x += fmt::format("    <DataSet timestep=\"{:.9g}\" part=\"0\" file=\"snapshots/{}\"/>\n", t, n);
   return x + "  </Collection>\n</VTKFile>\n";
 }
+
+// The case as it runs: the file's keys with the --set overrides applied, as TOML (what a
+// restart compares).
+std::string effective_case(const Case& c) {
+  std::ostringstream os;
+  os << c.root();
+  return os.str();
+}
+
+// A restart continues the same flow: the checkpoint must be of this scene, grid and physics
+// (physics_differences), within the packing limit, and not past the end time.
+void check_restart(const Case& c, const CfdSetup& setup, const Scene& sc, const Checkpoint& k, const std::string& cp, const RunOptions& opt) {
+  const cfd::Grid2D& g = *sc.grid;
+  std::vector<std::string> problems;
+  if (k.scene != setup.scene || k.nx != g.nx() || k.ny != g.ny())
+    problems.push_back(fmt::format("the checkpoint is of scene {} on {} x {} cells; the case {} has scene {} on {} x {} cells", k.scene, k.nx, k.ny,
+                                   c.source(), setup.scene, g.nx(), g.ny()));
+  // the case it was written by: with its --set overrides; a checkpoint of the earlier format
+  // holds only the case file's text, compared with this case's file text (no --set on either)
+  const bool earlier = k.case_effective.empty();
+  std::optional<Case> then, file_now;
+  try {
+    if (!earlier) then = Case::from_string(k.case_effective, cp + ": /case_effective");
+    else if (!k.case_text.empty()) then = Case::from_string(k.case_text, cp + ": /case");
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("--restart {}: the case that {} holds does not read: {}", opt.restart_dir, cp, e.what()));
+  }
+  if (then) {
+    const Case* now = &c;
+    if (earlier) {
+      try {
+        file_now = Case::from_string(c.text(), c.source());
+        now = &*file_now;
+      } catch (const InputError&) {
+        // the file needs its --set options to be valid: compare with the case as given
+      }
+    }
+    for (auto& d : physics_differences(*then, *now, setup.scene)) problems.push_back(std::move(d));
+  } else if (!opt.quiet) {
+    std::fprintf(stderr, "hsgsim: warning: %s holds no case text; its case cannot be compared with %s\n", cp.c_str(), c.source().c_str());
+  }
+  if (!problems.empty())
+    throw InputError(fmt::format("--restart {}: {} is of another case{}: {}. A restart continues the same flow: of the material and cfd keys only "
+                                 "cfd.transient.end, sample_interval, snapshot_interval, checkpoint_every, stop, average_window and cfd.beta0 "
+                                 "may change (docs/cfd.md)",
+                                 opt.restart_dir, cp, earlier ? " (a checkpoint of the earlier format: its case file's text, without --set)" : "",
+                                 fmt::join(problems, "; ")));
+  try {
+    check_checkpoint_packing(k, cp, setup.material.packing_limit);
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("--restart {}: {}", opt.restart_dir, e.what()));
+  }
+  if (k.progress.flow.time > setup.control.end_time * (1.0 + 1e-12))
+    throw c.error("cfd.transient.end", fmt::format("the checkpoint {} is at t = {:.9g} s; allowed: an end at or after it (a restart continues a run)", cp,
+                                                   k.progress.flow.time));
+  try {  // the solver's own checks of a state (cfd::TwoFluid2D)
+    const cfd::TwoFluid2D probe(sc.flow, k.progress.flow);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(fmt::format("--restart {}: {}: {}", opt.restart_dir, cp, e.what()));
+  }
+}
 }  // namespace
 
 int run_transient_case(const Case& c, CfdSetup& setup, const RunOptions& opt) {
+  const StopGuard stop_guard(opt.max_wall_s);  // for direct callers; inside the CLI's guard a no-op
   const cfd::Closures& cl = *setup.closures;
   const std::filesystem::path dir(opt.out_dir);
   Scene sc;
@@ -153,18 +197,17 @@ int run_transient_case(const Case& c, CfdSetup& setup, const RunOptions& opt) {
   double domain_volume = 0.0;
   for (int j = 0; j < g.ny(); ++j)
     for (int i = 0; i < g.nx(); ++i) domain_volume += g.volume(i, j);
+  const bool restart = !opt.restart_dir.empty();
   cfd::TransientProgress prog;
-  if (!opt.restart_dir.empty()) {
+  if (restart) {
     const std::string cp = (std::filesystem::path(opt.restart_dir) / "checkpoint.h5").string();
     Checkpoint k;
     try {
       k = read_checkpoint_h5(cp);
-    } catch (const std::runtime_error& e) {
+    } catch (const InputError& e) {
       throw InputError(fmt::format("--restart {}: {}", opt.restart_dir, e.what()));
     }
-    if (k.scene != setup.scene || k.nx != g.nx() || k.ny != g.ny())
-      throw InputError(fmt::format("--restart {}: the checkpoint is of scene {} on {} x {} cells; the case {} has scene {} on {} x {} cells",
-                                   opt.restart_dir, k.scene, k.nx, k.ny, c.source(), setup.scene, g.nx(), g.ny()));
+    check_restart(c, setup, sc, k, cp, opt);
     prog = std::move(k.progress);
     if (!opt.quiet) std::printf("hsgsim: restarting from %s at t = %.6g s (step %ld)\n", cp.c_str(), prog.flow.time, prog.flow.step);
   } else {
@@ -172,59 +215,90 @@ int run_transient_case(const Case& c, CfdSetup& setup, const RunOptions& opt) {
     prog.alpha_bed = sc.alpha_bed;
   }
   std::filesystem::create_directories(dir / "snapshots");
-  const std::string case_text = c.text();
+  const std::string case_text = c.text(), case_effective = effective_case(c);
   auto checkpoint = [&](const cfd::TransientProgress& p) {
-    write_atomically((dir / "checkpoint.h5").string(), [&](const std::string& path) { write_checkpoint_h5(path, p, case_text, setup.scene, g.nx(), g.ny()); });
+    write_atomically((dir / "checkpoint.h5").string(),
+                     [&](const std::string& path) { write_checkpoint_h5(path, p, case_text, case_effective, setup.scene, g.nx(), g.ny()); });
   };
   const cfd::Side drive = setup.control.drive;
-  double next_snapshot = prog.flow.time;
+  // The snapshots belong to the case: at the first sample at or after each k snapshot_interval
+  // from t = 0 (k = 0: the initial state), so a restarted run writes the series of one that
+  // was not interrupted. After each sample the next is due at the first k interval after it.
+  auto snapshot = [&](double t, const cfd::TwoFluid2D& solver) {
+    cfd::FlowField ff;
+    try {
+      ff = cfd::twofluid_flow_field(solver, cl, setup.psi, setup.mean_mass);
+    } catch (const std::invalid_argument& e) {
+      throw cfd::TwoFluidFailure(fmt::format("at t = {:.6g} s the snapshot's fields are not finite: {}", t, e.what()));
+    }
+    write_atomically((dir / "snapshots" / fmt::format("flow_{:010.6f}s.vtu", t)).string(), [&](const std::string& p) { write_grid2d_vtu(p, g, ff); });
+  };
+  double next_snapshot = 0.0;
+  if (!restart) {
+    snapshot(prog.flow.time, cfd::TwoFluid2D(sc.flow, prog.flow));
+    next_snapshot = cfd::next_on_schedule(prog.flow.time, setup.snapshot_interval);
+  } else if (!prog.history.empty()) {
+    next_snapshot = cfd::next_on_schedule(prog.history.back().time, setup.snapshot_interval);
+  }
   double next_print = prog.flow.time;
   const auto t0 = std::chrono::steady_clock::now();
   cfd::TransientHooks hooks;
   hooks.checkpoint = checkpoint;
   hooks.checkpoint_every = setup.checkpoint_every;
-  hooks.stop_requested = [] { return g_stop != 0; };
+  hooks.stop_requested = [] { return stop_requested(); };
   hooks.on_sample = [&](const cfd::HistoryRow& r, const cfd::TwoFluid2D& solver) {
-    if (r.time >= next_snapshot) {
-      const cfd::FlowField ff = cfd::twofluid_flow_field(solver, cl, setup.psi, setup.mean_mass);
-      write_atomically((dir / "snapshots" / fmt::format("flow_{:010.6f}s.vtu", r.time)).string(), [&](const std::string& p) { write_grid2d_vtu(p, g, ff); });
-      while (next_snapshot <= r.time) next_snapshot += setup.snapshot_interval;
-    }
+    if (r.time >= next_snapshot) snapshot(r.time, solver);
+    next_snapshot = cfd::next_on_schedule(r.time, setup.snapshot_interval);
     if (!opt.quiet && r.time >= next_print) {
       std::printf("hsgsim: t = %8.4f s  dt %.2e s (%s)  torque %.5g N m  mean Theta %.3g m2/s2  bed %.4g mm  max alpha %.4f\n", r.time, r.dt,
                   r.limit.c_str(), r.torque[static_cast<std::size_t>(drive)], r.mean_theta, r.bed_height * 1e3, r.max_alpha);
       std::fflush(stdout);
-      next_print += setup.control.end_time / 20.0;
+      next_print = r.time + setup.control.end_time / 20.0;
     }
   };
   if (!opt.quiet) std::printf("hsgsim: %s, to t = %.4g s\n", sc.what.c_str(), setup.control.end_time);
-  cfd::TransientEnd end;
-  {
-    SignalGuard guard;
+  // A numerical failure: the checkpoint and flow.failed.h5 hold the last good state, history.csv
+  // and flow_series.pvd what was reached; no flow.h5.
+  auto failed = [&](const std::string& why) {
+    checkpoint(prog);
     try {
-      end = cfd::run_transient(sc.flow, prog, setup.control, hooks);
-    } catch (const cfd::TwoFluidFailure& f) {
-      checkpoint(prog);
       const cfd::TwoFluid2D last(sc.flow, prog.flow);
       const cfd::FlowField ff = cfd::twofluid_flow_field(last, cl, setup.psi, setup.mean_mass);
-      write_atomically((dir / "flow.failed.h5").string(), [&](const std::string& p) { write_flow_h5(p, ff, case_text, std::string("failed: ") + f.what()); });
-      write_text_atomically(dir / "history.csv", history_csv(prog.history, drive, domain_volume));
-      std::fprintf(stderr, "hsgsim: numerical failure: %s\nhsgsim: the last good state (t = %.6g s) is in %s and %s\n", f.what(), prog.flow.time,
-                   (dir / "flow.failed.h5").c_str(), (dir / "checkpoint.h5").c_str());
-      return 3;
+      write_atomically((dir / "flow.failed.h5").string(), [&](const std::string& p) { write_flow_h5(p, ff, case_text, "failed: " + why); });
+    } catch (const std::invalid_argument&) {
+      // a state whose derived fields are not finite is no FlowField; the checkpoint keeps it
     }
+    write_text_atomically(dir / "history.csv", history_csv(prog.history, drive, domain_volume));
+    write_text_atomically(dir / "flow_series.pvd", pvd(dir / "snapshots"));
+    std::fprintf(stderr, "hsgsim: numerical failure: %s\nhsgsim: the last good state (t = %.6g s) is in %s and %s\n", why.c_str(), prog.flow.time,
+                 (dir / "flow.failed.h5").c_str(), (dir / "checkpoint.h5").c_str());
+    return 3;
+  };
+  cfd::TransientEnd end;
+  try {
+    end = cfd::run_transient(sc.flow, prog, setup.control, hooks);
+  } catch (const cfd::TwoFluidFailure& f) {
+    return failed(f.what());
   }
   write_text_atomically(dir / "history.csv", history_csv(prog.history, drive, domain_volume));
   write_text_atomically(dir / "flow_series.pvd", pvd(dir / "snapshots"));
   if (end == cfd::TransientEnd::interrupted) {
-    std::fprintf(stderr, "hsgsim: interrupted at t = %.6g s; checkpoint %s; continue with: hsgsim cfd %s --out %s --restart %s\n", prog.flow.time,
-                 (dir / "checkpoint.h5").c_str(), c.source().c_str(), opt.out_dir.c_str(), opt.out_dir.c_str());
+    // a signal or the wall-clock limit: the checkpoint (written by run_transient) continues it
+    const bool wall = stop_reason() == StopReason::wall_limit;
+    std::fprintf(stderr, "hsgsim: %s at t = %.6g s (step %ld); the checkpoint %s holds the state; continue with: hsgsim %s %s --out %s --restart %s%s\n",
+                 stop_text().c_str(), prog.flow.time, prog.flow.step, (dir / "checkpoint.h5").c_str(), opt.command.c_str(), c.source().c_str(),
+                 opt.out_dir.c_str(), opt.out_dir.c_str(), wall ? " (with a longer --max-wall, or none, and the same --set options)" : " (with the same --set options)");
     return 130;
   }
   checkpoint(prog);
   const cfd::TwoFluid2D solver(sc.flow, prog.flow);
   const bool averaged = prog.averages.duration > 0.0;
-  const cfd::FlowField ff = cfd::twofluid_flow_field(solver, cl, setup.psi, setup.mean_mass, averaged ? &prog.averages : nullptr);
+  cfd::FlowField ff;
+  try {
+    ff = cfd::twofluid_flow_field(solver, cl, setup.psi, setup.mean_mass, averaged ? &prog.averages : nullptr);
+  } catch (const std::invalid_argument& e) {
+    return failed(fmt::format("at t = {:.6g} s the final fields are not finite: {}", prog.flow.time, e.what()));
+  }
   const std::string status = end == cfd::TransientEnd::steady ? fmt::format("complete: steady from t = {:.6g} s", prog.steady_time)
                                                                : "complete: end time reached, no steady state detected";
   write_atomically((dir / "flow.h5").string(), [&](const std::string& p) { write_flow_h5(p, ff, case_text, status); });
