@@ -1,7 +1,12 @@
 #include "pipeline/io/flow_output.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <filesystem>
+#include <new>
 #include <numbers>
+#include <stdexcept>
 
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
@@ -13,6 +18,7 @@
 
 #include <fmt/format.h>
 
+#include "pipeline/case/case.hpp"
 #include "pipeline/io/h5.hpp"
 
 namespace hsgsim::pipeline {
@@ -56,78 +62,185 @@ void write_flow_h5(const std::string& path, const cfd::FlowField& f, const std::
   }
 }
 
-cfd::FlowField read_flow_h5(const std::string& path) {
+namespace {
+std::string cut(const std::string& s, std::size_t n = 160) { return s.size() > n ? s.substr(0, n) + "..." : s; }
+
+// the innermost message of HDF5's error stack (the cause: "truncated file: eof = ..."),
+// else the exception's own
+std::string h5_cause(const H5::Exception& e) {
+  std::string cause;
+  auto walk = [](unsigned n, const H5E_error2_t* err, void* data) -> herr_t {
+    if (n == 0 && err && err->desc) *static_cast<std::string*>(data) = err->desc;
+    return 0;
+  };
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, walk, &cause);
+  H5Eclear2(H5E_DEFAULT);
+  return cause.empty() ? e.getDetailMsg() : fmt::format("{}: {}", e.getDetailMsg(), cause);
+}
+
+// The reader's datasets, each checked before anything is allocated for it: present, a
+// simple array of numbers of the expected shape, no larger than the file can hold (1100
+// times its size, for compressed datasets), and every value finite. Failures name the file
+// and the dataset (and the cell or face).
+class FlowReader {
+ public:
+  FlowReader(std::string path, std::uintmax_t bytes)
+      : path_(std::move(path)), limit_(std::min<double>(1100.0 * static_cast<double>(bytes) + 1024.0, 4e9)) {}
+  [[noreturn]] void fail(const std::string& what) const { throw InputError(fmt::format("{}: {}", path_, what)); }
+  std::string where = "the file";  // the dataset being read, for an HDF5 exception's message
+
+  // rows x cols values (cols 0: one-dimensional); rows npos: any number, bounded by the file
+  std::vector<double> doubles(const H5::Group& g, const std::string& group, const std::string& name, hsize_t rows, hsize_t cols,
+                              const char* row_kind, hsize_t* rows_out = nullptr) {
+    const H5::DataSet d = open(g, group, name, rows, cols, row_kind, rows_out);
+    const hsize_t n = count_ * (cols ? cols : 1);
+    std::vector<double> v(static_cast<std::size_t>(n));
+    if (n) d.read(v.data(), H5::PredType::NATIVE_DOUBLE);
+    for (hsize_t i = 0; i < n; ++i)
+      if (!std::isfinite(v[i]))
+        fail(fmt::format("{} is {} at {} {}; allowed: finite values", where, std::isnan(v[i]) ? "NaN" : v[i] > 0 ? "inf" : "-inf", row_kind,
+                         cols ? i / cols : i));
+    return v;
+  }
+  std::vector<int> ints(const H5::Group& g, const std::string& group, const std::string& name, hsize_t rows, const char* row_kind,
+                        hsize_t* rows_out = nullptr) {
+    const H5::DataSet d = open(g, group, name, rows, 0, row_kind, rows_out);
+    if (d.getTypeClass() != H5T_INTEGER) fail(fmt::format("{} must hold integers", where));
+    std::vector<int> v(static_cast<std::size_t>(count_));
+    if (count_) d.read(v.data(), H5::PredType::NATIVE_INT);
+    return v;
+  }
+  static std::vector<std::array<double, 3>> rows3(const std::vector<double>& v) {
+    std::vector<std::array<double, 3>> out(v.size() / 3);
+    for (std::size_t i = 0; i < out.size(); ++i) out[i] = {v[3 * i], v[3 * i + 1], v[3 * i + 2]};
+    return out;
+  }
+
+ private:
+  H5::DataSet open(const H5::Group& g, const std::string& group, const std::string& name, hsize_t rows, hsize_t cols, const char* row_kind,
+                   hsize_t* rows_out) {
+    where = group + "/" + name;
+    if (!g.nameExists(name)) fail(fmt::format("{} is missing", where));
+    if (g.childObjType(name) != H5O_TYPE_DATASET) fail(fmt::format("{} is not a dataset", where));
+    H5::DataSet d = g.openDataSet(name);
+    const H5T_class_t tc = d.getTypeClass();
+    if (tc != H5T_FLOAT && tc != H5T_INTEGER) fail(fmt::format("{} must hold numbers", where));
+    const H5::DataSpace sp = d.getSpace();
+    const int rank = sp.isSimple() ? sp.getSimpleExtentNdims() : -1;
+    const int want = cols ? 2 : 1;
+    std::array<hsize_t, 2> dims{0, 0};
+    if (rank == want) sp.getSimpleExtentDims(dims.data());
+    const std::string nrows = rows == npos ? std::string("N") : std::to_string(rows);
+    if (rank != want || (cols && dims[1] != cols))
+      fail(fmt::format("{} has {} dimensions{}; expected {} (one row per {})", where, rank, rank == 2 ? fmt::format(" ({} x {})", dims[0], dims[1]) : "",
+                       cols ? fmt::format("{} x {}", nrows, cols) : nrows, row_kind));
+    if (rows != npos && dims[0] != rows) fail(fmt::format("{} has {} {}s; expected {}", where, dims[0], row_kind, rows));
+    if (static_cast<double>(dims[0]) * static_cast<double>(cols ? cols : 1) > limit_)
+      fail(fmt::format("{} declares {} {}s, more than a file of this size can hold", where, dims[0], row_kind));
+    count_ = dims[0];
+    if (rows_out) *rows_out = dims[0];
+    return d;
+  }
+  const std::string path_;
+  const double limit_;
+  hsize_t count_ = 0;
+
+ public:
+  static constexpr hsize_t npos = static_cast<hsize_t>(-1);
+};
+
+cfd::FlowField read_flow(const std::string& path, FlowReader& r) {
   cfd::FlowField f;
-  H5::Exception::dontPrint();
-  std::string where = "/";
-  try {
-    H5::H5File file(path, H5F_ACC_RDONLY);
-    H5::Group root = file.openGroup("/");
-    for (const char* name : {"scene", "geometry", "material", "models"}) {
-      if (!root.attrExists(name)) continue;
-      H5::Attribute a = root.openAttribute(name);
-      std::string s;
-      a.read(a.getStrType(), s);
-      if (std::string(name) == "scene") f.scene = s;
-      else f.attributes[name] = s;
-    }
-    std::vector<hsize_t> dims;
-    auto rows3 = [&](const H5::Group& g, const std::string& name) {
-      where = name;
-      const auto v = h5::read(g, name, &dims);
-      if (dims.size() != 2 || dims[1] != 3) throw std::runtime_error(fmt::format("{} must be N x 3", name));
-      std::vector<std::array<double, 3>> out(dims[0]);
-      for (std::size_t i = 0; i < dims[0]; ++i) out[i] = {v[3 * i], v[3 * i + 1], v[3 * i + 2]};
-      return out;
-    };
-    auto ints = [&](const H5::Group& g, const std::string& name) {
-      where = name;
-      const H5::DataSet d = g.openDataSet(name);
-      hsize_t n = 0;
-      d.getSpace().getSimpleExtentDims(&n);
-      std::vector<int> out(n);
-      if (n) d.read(out.data(), H5::PredType::NATIVE_INT);
-      return out;
-    };
-    H5::Group mesh = file.openGroup("/mesh");
-    f.cell_centre = rows3(mesh, "cell_centre");
-    where = "/mesh/cell_volume";
-    f.cell_volume = h5::read(mesh, "cell_volume");
-    H5::Group faces = file.openGroup("/faces");
-    f.owner = ints(faces, "owner");
-    f.neighbour = ints(faces, "neighbour");
-    where = "/faces/area";
-    f.face_area = h5::read(faces, "area");
-    f.face_normal = rows3(faces, "normal");
-    f.face_centre = faces.nameExists("centre") ? rows3(faces, "centre") : std::vector<std::array<double, 3>>(f.owner.size(), {0, 0, 0});
-    if (faces.nameExists("phi_s")) {
-      where = "/faces/phi_s";
-      f.phi_s = h5::read(faces, "phi_s");
-    }
-    f.boundary_patch.assign(f.owner.size(), "");
-    H5::Group fields = file.openGroup("/fields");
-    for (hsize_t i = 0; i < fields.getNumObjs(); ++i) {
-      const std::string name = fields.getObjnameByIdx(i);
-      where = "/fields/" + name;
-      const auto v = h5::read(fields, name, &dims);
-      if (dims.size() == 1) f.scalars[name] = v;
-      else if (dims.size() == 2 && dims[1] == 3) {
-        auto& out = f.vectors[name];
-        out.resize(dims[0]);
-        for (std::size_t k = 0; k < dims[0]; ++k) out[k] = {v[3 * k], v[3 * k + 1], v[3 * k + 2]};
-      }
-    }
-  } catch (const H5::Exception& e) {
-    throw std::runtime_error(fmt::format("{}: cannot read {} ({}): not an hsgsim flow.h5, or truncated", path, where, e.getDetailMsg()));
-  } catch (const std::runtime_error& e) {
-    throw std::runtime_error(fmt::format("{}: {}", path, e.what()));
+  H5::H5File file(path, H5F_ACC_RDONLY);
+  r.where = "/";
+  H5::Group root = file.openGroup("/");
+  for (const char* name : {"scene", "geometry", "material", "models"}) {
+    if (!root.attrExists(name)) continue;
+    r.where = std::string("the attribute ") + name;
+    H5::Attribute a = root.openAttribute(name);
+    if (a.getTypeClass() != H5T_STRING) r.fail(fmt::format("the attribute {} must be a string", name));
+    std::string s;
+    a.read(a.getStrType(), s);
+    if (std::string(name) == "scene") f.scene = s;
+    else f.attributes[name] = s;
   }
-  try {
-    f.validate();
-  } catch (const std::invalid_argument& e) {
-    throw std::runtime_error(fmt::format("{}: {}", path, e.what()));
+  constexpr hsize_t any = FlowReader::npos;
+  for (const char* g : {"/mesh", "/faces", "/fields"})
+    if (!file.nameExists(g) || file.childObjType(g) != H5O_TYPE_GROUP) r.fail(fmt::format("the group {} is missing", g));
+  // the cells: their number from /mesh/cell_centre
+  H5::Group mesh = file.openGroup("/mesh");
+  hsize_t n = 0, nf = 0;
+  f.cell_centre = FlowReader::rows3(r.doubles(mesh, "/mesh", "cell_centre", any, 3, "cell", &n));
+  f.cell_volume = r.doubles(mesh, "/mesh", "cell_volume", n, 0, "cell");
+  for (hsize_t c = 0; c < n; ++c)
+    if (!(f.cell_volume[c] > 0.0)) r.fail(fmt::format("/mesh/cell_volume is {} m3 at cell {} (folded or degenerate); allowed: > 0", f.cell_volume[c], c));
+  // the faces: their number from /faces/owner
+  H5::Group faces = file.openGroup("/faces");
+  f.owner = r.ints(faces, "/faces", "owner", any, "face", &nf);
+  f.neighbour = r.ints(faces, "/faces", "neighbour", nf, "face");
+  for (hsize_t k = 0; k < nf; ++k) {
+    const int o = f.owner[k], b = f.neighbour[k];
+    if (o < 0 || static_cast<hsize_t>(o) >= n) r.fail(fmt::format("/faces/owner is {} at face {}; allowed: a cell, 0 to {}", o, k, n - 1));
+    if (b < -1 || (b >= 0 && static_cast<hsize_t>(b) >= n) || b == o)
+      r.fail(fmt::format("/faces/neighbour is {} at face {} (owner {}); allowed: -1 (a boundary) or another cell, 0 to {}", b, k, o, n - 1));
   }
+  f.face_area = r.doubles(faces, "/faces", "area", nf, 0, "face");
+  for (hsize_t k = 0; k < nf; ++k)
+    if (!(f.face_area[k] > 0.0)) r.fail(fmt::format("/faces/area is {} m2 at face {}; allowed: > 0", f.face_area[k], k));
+  f.face_normal = FlowReader::rows3(r.doubles(faces, "/faces", "normal", nf, 3, "face"));
+  for (hsize_t k = 0; k < nf; ++k) {
+    const auto& v = f.face_normal[k];
+    const double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    if (std::abs(len - 1.0) > 1e-3) r.fail(fmt::format("/faces/normal at face {} has length {}; allowed: a unit vector", k, len));
+  }
+  f.face_centre = faces.nameExists("centre") ? FlowReader::rows3(r.doubles(faces, "/faces", "centre", nf, 3, "face"))
+                                             : std::vector<std::array<double, 3>>(nf, {0, 0, 0});
+  if (faces.nameExists("phi_s")) f.phi_s = r.doubles(faces, "/faces", "phi_s", nf, 0, "face");
+  f.boundary_patch.assign(nf, "");
+  // the fields: N (a scalar) or N x 3 (a vector) each
+  H5::Group fields = file.openGroup("/fields");
+  const hsize_t nobj = fields.getNumObjs();
+  if (nobj > 100000) r.fail(fmt::format("/fields holds {} objects; allowed: at most 100000", nobj));
+  for (hsize_t i = 0; i < nobj; ++i) {
+    const std::string name = fields.getObjnameByIdx(i);
+    r.where = "/fields/" + name;
+    if (fields.childObjType(name) != H5O_TYPE_DATASET) r.fail(fmt::format("{} is not a dataset", r.where));
+    const H5::DataSet d = fields.openDataSet(name);
+    const H5::DataSpace sp = d.getSpace();
+    const bool vector = sp.isSimple() && sp.getSimpleExtentNdims() == 2;
+    const auto v = r.doubles(fields, "/fields", name, n, vector ? 3 : 0, "cell");
+    if (vector) f.vectors[name] = FlowReader::rows3(v);
+    else f.scalars[name] = v;
+  }
+  if (const auto it = f.scalars.find("alpha_s"); it != f.scalars.end())
+    for (hsize_t c = 0; c < n; ++c)
+      if (!(it->second[c] >= 0.0 && it->second[c] <= 1.0))
+        r.fail(fmt::format("/fields/alpha_s = {} at cell {}; allowed: 0 <= alpha_s <= 1", it->second[c], c));
   return f;
+}
+}  // namespace
+
+cfd::FlowField read_flow_h5(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError(fmt::format("{}: no such file", path));
+  if (!fs::is_regular_file(path, ec)) throw InputError(fmt::format("{}: not a regular file", path));
+  const std::uintmax_t bytes = fs::file_size(path, ec);
+  if (ec || bytes == 0) throw InputError(fmt::format("{}: {}", path, ec ? "cannot be read: " + ec.message() : "the file is empty"));
+  H5::Exception::dontPrint();
+  FlowReader r(path, bytes);
+  try {
+    if (!H5::H5File::isHdf5(path)) throw InputError(fmt::format("{}: not an HDF5 file (a flow.h5 written by hsgsim cfd is)", path));
+    cfd::FlowField f = read_flow(path, r);
+    f.validate();
+    return f;
+  } catch (const H5::Exception& e) {
+    throw InputError(fmt::format("{}: cannot read {} ({}): not an hsgsim flow.h5, or truncated", path, r.where, cut(h5_cause(e))));
+  } catch (const std::invalid_argument& e) {
+    throw InputError(fmt::format("{}: {}", path, e.what()));
+  } catch (const std::bad_alloc&) {
+    throw InputError(fmt::format("{}: not enough memory to read {}", path, r.where));
+  }
 }
 
 namespace {
