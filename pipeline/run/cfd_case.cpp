@@ -29,175 +29,238 @@ cfd::Wall wall(const Case& c, const std::string& key) {
 
 // ---- What the keys derive, checked before any work ----
 // The scene's reference state: the values a run meets (the settled or mean solids fraction,
-// the wall's speed and shear rate, the initial Theta and the wall speed squared, the domain).
+// the bed at rest and the wall's shear rate, the initial Theta, the wall speed squared and the
+// local-equilibrium Theta), from the scene's own inputs so that any one of them can be
+// replaced to find which key makes a derived quantity non-finite.
+enum class Domain { none, annulus, plane, vessel };
 struct Derived {
   cfd::Material m;
   cfd::ModelChoice mc;
   cfd::Gas gas;
   double psi = 1.0, mean_mass = 0.0;
   double alpha = 0.5;   // [-]
-  double shear = 0.0;   // [1/s]
-  double speed = 0.0;   // the moving wall [m/s] (0: none)
-  double length = 0.0;  // the domain's smallest extent [m] (0: none, a uniform scene)
-  double volume = 0.0;  // the domain's volume [m3] (0: none); per m of height or per m2 for a Couette cell
   double theta0 = 0.0;  // the initial Theta [m2/s2] (0: none)
+  Domain domain = Domain::none;
+  double a = 0.0, b = 0.0;  // annulus: R1, R2; plane: -, gap; vessel: radius, height [m]
+  bool outer_rotates = false;
+  double speed = 0.0;       // annulus, vessel: angular [1/s]; plane: the wall's [m/s]; none: the shear rate [1/s]
+  bool floor_default = false;  // the friction shear floor is 1 % of the scene's shear rate (cfd_setup's rule)
 };
-
-// "" when every quantity the scene derives at its reference state is finite (and positive
-// where it must be); else which one is not, with the state.
-std::string derived_problem(const Derived& x) {
-  const auto bad = [](double v) { return !std::isfinite(v); };
-  const double tiny = std::numeric_limits<double>::min();
-  const double mp = x.m.density * std::numbers::pi * x.m.diameter * x.m.diameter * x.m.diameter / 6.0;
-  if (bad(mp) || !(mp >= tiny)) return fmt::format("the particle mass rho_s pi d^3 / 6 = {:g} kg", mp);
-  const double mn = x.mean_mass > 0.0 ? x.mean_mass : mp;
-  if (x.volume != 0.0 && (bad(x.volume) || !(x.volume >= tiny))) return fmt::format("the domain's volume = {:g} m3", x.volume);
-  if (x.length > 0.0 && bad(x.length * x.length * x.length)) return fmt::format("the domain's size cubed = {:g} m3", x.length * x.length * x.length);
-  std::unique_ptr<cfd::Closures> cl;
-  try {
-    cl = std::make_unique<cfd::Closures>(x.m, x.mc);
-  } catch (const std::invalid_argument& e) {
-    return e.what();
+struct Scales {
+  double length = 0.0, volume = 0.0;  // the domain's smallest extent [m], its volume [m3] (per m or m2 for a Couette cell); 0: none
+  double wall_speed = 0.0, shear = 0.0, head = 0.0;  // [m/s], [1/s], the domain's height [m] under gravity (vessel)
+  std::string what;  // the extent, for messages
+};
+Scales scales(const Derived& x) {
+  Scales s;
+  switch (x.domain) {
+    case Domain::annulus:
+      s.length = x.b - x.a;
+      s.volume = std::numbers::pi * (x.b * x.b - x.a * x.a);
+      s.wall_speed = std::abs(x.speed) * (x.outer_rotates ? x.b : x.a);
+      s.shear = s.wall_speed / s.length;
+      s.what = "the gap, outer_radius - inner_radius";
+      break;
+    case Domain::plane:
+      s.length = x.b;
+      s.volume = x.b;
+      s.wall_speed = std::abs(x.speed);
+      s.shear = s.wall_speed / s.length;
+      s.what = "the gap";
+      break;
+    case Domain::vessel:
+      s.length = std::min(x.a, x.b);
+      s.volume = std::numbers::pi * x.a * x.a * x.b;
+      s.wall_speed = std::abs(x.speed) * x.a;
+      s.shear = std::abs(x.speed);
+      s.head = x.b;
+      s.what = "the vessel's radius and height";
+      break;
+    case Domain::none: s.shear = std::abs(x.speed); break;
   }
-  std::vector<double> thetas;
-  if (x.theta0 > 0.0) thetas.push_back(x.theta0);
-  if (x.speed > 0.0) thetas.push_back(x.speed * x.speed);  // Theta cannot much exceed the wall speed squared
-  if (x.shear > 0.0) thetas.push_back(cl->equilibrium_theta(x.alpha, x.shear));
-  for (const double th : thetas) {
-    const std::string at = fmt::format("at alpha = {:g}, Theta = {:g} m2/s2, shear rate {:g} 1/s", x.alpha, th, x.shear);
-    if (bad(th) || !(th > 0.0)) return fmt::format("the reference granular temperature (the initial Theta, the wall speed squared, local equilibrium) = {:g} m2/s2", th);
-    const cfd::LocalState st = cl->at(x.alpha, th, x.shear);
-    const double b0 = cfd::beta0(x.alpha, th, x.m.packing_limit, mn, x.m.density, x.psi);
-    const double drag = cl->drag().coefficient(x.alpha, std::max(x.speed, std::sqrt(th)), x.m, x.gas);
-    const double stress = st.pressure() + std::abs(st.tau());
-    const std::pair<const char*, double> q[] = {{"g0", st.g0},
-                                                {"the solids pressure p_s [Pa]", st.pressure()},
-                                                {"the solids viscosity mu_s [Pa s]", st.mu()},
-                                                {"the shear stress [Pa]", st.tau()},
-                                                {"the bulk viscosity [Pa s]", st.bulk_viscosity},
-                                                {"the conductivity [kg/(m s)]", st.conductivity},
-                                                {"the collisional dissipation [W/m3]", st.dissipation},
-                                                {"beta0 [m2.5/s]", b0},
-                                                {"the drag coefficient [kg/(m3 s)]", drag},
-                                                {"the stress times the domain's size cubed (a torque) [N m]", stress * x.length * x.length * x.length}};
-    for (const auto& [name, v] : q)
-      if (bad(v)) return fmt::format("{} = {:g} {}", name, v, at);
-  }
-  return "";
+  return s;
 }
 
-// A key that may cause a derived quantity to be non-finite, and its value replaced by a
-// moderate one (the default) in the reference state, to find which key it is.
+// What is wrong at the reference state ("" when nothing), and whether it is the particle not
+// fitting the domain (else a derived quantity that is not finite).
+struct Problem {
+  std::string what;
+  std::string ok;  // what "allowed" asks for
+  bool fit = false;
+};
+Problem derived_problem(const Derived& x) {
+  const auto bad = [](double v) { return !std::isfinite(v); };
+  const double tiny = std::numeric_limits<double>::min();
+  const Scales sc = scales(x);
+  struct Scale {
+    const char* name;
+    double v;
+    bool positive;  // must be a normal positive number (a domain's extent), else only finite
+  };
+  const bool domain = x.domain != Domain::none;
+  for (const Scale& q : {Scale{"the domain's size [m]", sc.length, domain}, Scale{"the domain's volume [m3]", sc.volume, domain},
+                         Scale{"the wall speed [m/s]", sc.wall_speed, false}, Scale{"the shear rate [1/s]", sc.shear, false}})
+    if (bad(q.v) || (q.positive && !(q.v >= tiny))) return {fmt::format("{} = {:g} is not a finite{} number", q.name, q.v, q.positive ? ", positive" : ""),
+              q.positive ? "it is a finite, positive number" : "it is finite"};
+  if (x.domain != Domain::none && !(x.m.diameter < sc.length))
+    return {fmt::format("a particle of d = {:g} m does not fit in the domain ({}, {:g} m)", x.m.diameter, sc.what, sc.length), "the particle fits", true};
+  const double mp = x.m.density * std::numbers::pi * x.m.diameter * x.m.diameter * x.m.diameter / 6.0;
+  if (bad(mp) || !(mp >= tiny)) return {fmt::format("the particle mass rho_s pi d^3 / 6 = {:g} kg is not a finite, positive number", mp), "it is"};
+  const double mn = x.mean_mass > 0.0 ? x.mean_mass : mp;
+  cfd::ModelChoice mc = x.mc;
+  if (x.floor_default) {
+    mc.friction_params.shear_floor = 1e-2 * sc.shear;
+    if (!(mc.friction_params.shear_floor > 0.0)) mc.friction_params.shear_floor = 1e-3;
+  }
+  std::unique_ptr<cfd::Closures> cl;
+  try {
+    cl = std::make_unique<cfd::Closures>(x.m, mc);
+  } catch (const std::invalid_argument& e) {
+    return {e.what(), "the closures accept it"};
+  }
+  // the linear solves take norms (sums of squares) of stresses and momenta of these sizes
+  const auto bad2 = [&](double v) { return bad(v) || bad(v * v); };
+  const double u2 = sc.wall_speed * sc.wall_speed;
+  const char* sq = "it and its square (in the solvers' norms) are finite";
+  if (bad2(x.m.density * u2)) return {fmt::format("the solids momentum flux rho_s U^2 = {:g} Pa, squared in the solvers' norms, is not finite", x.m.density * u2), sq};
+  if (bad2(x.gas.density * u2)) return {fmt::format("the gas momentum flux rho_g U^2 = {:g} Pa, squared in the solvers' norms, is not finite", x.gas.density * u2), sq};
+  const double head = x.m.density * x.alpha * 9.81 * sc.head;
+  if (bad2(head)) return {fmt::format("the bed's weight over the height, rho_s alpha g H = {:g} Pa, squared in the solvers' norms, is not finite", head), sq};
+  std::vector<double> thetas;
+  if (x.theta0 > 0.0) thetas.push_back(x.theta0);
+  if (u2 > 0.0) thetas.push_back(u2);  // Theta cannot much exceed the wall speed squared
+  if (sc.shear > 0.0) thetas.push_back(cl->equilibrium_theta(x.alpha, sc.shear));
+  for (const double th : thetas) {
+    if (bad(th) || !(th > 0.0))
+      return {fmt::format("the reference granular temperature (the initial Theta, the wall speed squared, local equilibrium) = {:g} m2/s2 is not a "
+                          "finite, positive number",
+                          th),
+              "it is a finite, positive number"};
+    for (const double shear : {0.0, sc.shear}) {  // the bed at rest, and sheared
+      const std::string at = fmt::format("at alpha = {:g}, Theta = {:g} m2/s2, shear rate {:g} 1/s", x.alpha, th, shear);
+      const cfd::LocalState st = cl->at(x.alpha, th, shear);
+      const double b0 = cfd::beta0(x.alpha, th, x.m.packing_limit, mn, x.m.density, x.psi);
+      const double drag = cl->drag().coefficient(x.alpha, std::max(sc.wall_speed, std::sqrt(th)), x.m, x.gas);
+      const double L3 = sc.length * sc.length * sc.length;
+      const std::pair<const char*, double> q[] = {{"g0", st.g0},
+                                                  {"the solids pressure p_s [Pa]", st.pressure()},
+                                                  {"the solids viscosity mu_s [Pa s]", st.mu()},
+                                                  {"the shear stress [Pa]", st.tau()},
+                                                  {"the bulk viscosity [Pa s]", st.bulk_viscosity},
+                                                  {"the conductivity [kg/(m s)]", st.conductivity},
+                                                  {"the collisional dissipation [W/m3]", st.dissipation},
+                                                  {"beta0 [m2.5/s]", b0},
+                                                  {"the drag coefficient [kg/(m3 s)]", drag},
+                                                  {"the stress times the domain's size cubed (a torque) [N m]", (st.pressure() + std::abs(st.tau())) * L3}};
+      for (const auto& [name, v] : q)
+        if (bad2(v)) return {fmt::format("{} = {:g} {}{} is not finite", name, v, at, bad(v) ? "" : ", squared in the solvers' norms,"), sq};
+    }
+  }
+  return {};
+}
+
+// A key that may cause a problem, and its value replaced by a moderate one (the default) in
+// the reference state, to find which key it is.
 struct Suspect {
   std::string key;
   double moderate;  // SI
-  std::function<void(Derived&, double given, double moderate)> apply;
+  std::function<void(Derived&, double moderate)> apply;
 };
 
 // Throws an InputError at the first suspect (given in the case) whose moderate value alone
-// makes every derived quantity finite; at the file when none does.
+// removes the problem; at the file when none does.
 void check_derived(const Case& c, const Derived& x, const std::vector<Suspect>& suspects) {
-  const std::string problem = derived_problem(x);
-  if (problem.empty()) return;
+  const Problem problem = derived_problem(x);
+  if (problem.what.empty()) return;
   for (const auto& sp : suspects) {
     if (!c.has(sp.key)) continue;
-    const KeySpec* k = find_key(sp.key);
-    double given = 0.0;
-    try {
-      given = k && k->type == KeyType::quantity ? c.quantity(sp.key) : c.real(sp.key);
-    } catch (const InputError&) {
-      continue;
-    }
     Derived y = x;
-    sp.apply(y, given, sp.moderate);
-    if (derived_problem(y).empty())
-      throw c.error(sp.key, fmt::format("{} is not finite; allowed: a value for which it is (the default: {})", problem,
-                                        k && !k->default_text.empty() ? k->default_text
-                                                                      : fmt::format("{:g}{}{}", sp.moderate, k && !k->unit.empty() ? " " : "", k ? k->unit : "")));
+    sp.apply(y, sp.moderate);
+    if (!derived_problem(y).what.empty()) continue;
+    const KeySpec* k = find_key(sp.key);
+    const std::string dflt = k && !k->default_text.empty() ? k->default_text
+                                                           : fmt::format("{:g}{}{}", sp.moderate, k && !k->unit.empty() ? " " : "", k ? k->unit : "");
+    if (problem.fit && sp.key == "material.diameter")
+      throw c.error(sp.key, fmt::format("{}; allowed: 0 < d < {:g} m ({})", problem.what, scales(x).length, scales(x).what));
+    throw c.error(sp.key, fmt::format("{}; allowed: a value for which {} (the default: {})", problem.what, problem.ok, dflt));
   }
-  throw InputError(fmt::format("{}: {} is not finite; the material, gas and scene keys together give it", c.source(), problem));
+  throw InputError(fmt::format("{}: {}; the material, gas and scene keys together give it", c.source(), problem.what));
 }
 
-// The scene's reference state (Derived) and the keys that set it, then check_derived; first
-// the particle against the domain it must fit in.
-void check_scales(const Case& c, const CfdSetup& s, double shear_scale) {
+// The scene's reference state (Derived) and the keys that set it, then check_derived.
+void check_scales(const Case& c, const CfdSetup& s) {
   Derived x;
   x.m = s.material;
   x.mc = s.models;
   x.gas = s.gas;
   x.psi = s.psi;
   x.mean_mass = s.mean_mass;
-  x.shear = std::abs(shear_scale);
-  std::string domain;  // what the particle must fit in
+  x.floor_default = s.shear_floor_default;
   std::vector<Suspect> suspects;
-  const auto scale_speed = [](Derived& y, double given, double moderate) {
-    const double f = moderate / given;
-    y.speed *= f;
-    y.shear *= f;
-  };
-  const auto scale_length = [](Derived& y, double given, double moderate) {
-    const double f = moderate / given;
-    y.length *= f;
-    y.volume *= f * f * f;
-    y.speed *= f;
-  };
-  const auto set_default = [](const char* key, double fallback) {
+  const auto dflt = [](const char* key, double fallback) {
     const KeySpec* k = find_key(key);
     return k && k->default_value ? *k->default_value : fallback;
   };
+  const auto speed = [](Derived& y, double m) { y.speed = m; };
+  const auto a = [](Derived& y, double m) { y.a = m; };
+  const auto b = [](Derived& y, double m) { y.b = m; };
+  const auto alpha = [](Derived& y, double m) { y.alpha = m; };
   if (s.scene == "couette") {
     const cfd::CouetteSpec& k = s.couette;
     x.alpha = k.normal_stress ? 0.5 : k.mean_alpha;
+    x.speed = k.speed;
     if (k.geometry == cfd::CouetteGeometry::annular) {
-      x.length = k.outer_radius - k.inner_radius;
-      x.speed = std::abs(k.speed) * (k.outer_rotates ? k.outer_radius : k.inner_radius);
-      x.volume = std::numbers::pi * (k.outer_radius * k.outer_radius - k.inner_radius * k.inner_radius);
-      domain = "the gap, outer_radius - inner_radius";
-      suspects.push_back({"cfd.couette.speed", 10.0, scale_speed});
-      for (const char* key : {"cfd.couette.outer_radius", "cfd.couette.inner_radius"}) suspects.push_back({key, set_default(key, 0.05), scale_length});
+      x.domain = Domain::annulus;
+      x.a = k.inner_radius;
+      x.b = k.outer_radius;
+      x.outer_rotates = k.outer_rotates;
+      suspects.push_back({"cfd.couette.speed", 10.0, speed});
+      // a radius of the default gap from the other one (the default radius may not fit it)
+      const double gap = dflt("cfd.couette.outer_radius", 0.07) - dflt("cfd.couette.inner_radius", 0.05);
+      suspects.push_back({"cfd.couette.inner_radius", gap, [](Derived& y, double g) { y.a = std::max(y.b - g, 0.5 * y.b); }});
+      suspects.push_back({"cfd.couette.outer_radius", gap, [](Derived& y, double g) { y.b = y.a + g; }});
     } else {
-      x.length = k.gap;
-      x.speed = std::abs(k.speed);
-      x.volume = k.gap;
-      domain = "the gap";
-      suspects.push_back({"cfd.couette.wall_speed", 1.0, scale_speed});
-      suspects.push_back({"cfd.couette.gap", set_default("cfd.couette.gap", 0.02), scale_length});
+      x.domain = Domain::plane;
+      x.b = k.gap;
+      suspects.push_back({"cfd.couette.wall_speed", 1.0, speed});
+      suspects.push_back({"cfd.couette.gap", dflt("cfd.couette.gap", 0.02), b});
     }
     if (s.transient) x.theta0 = s.theta0;
+    suspects.push_back({"cfd.couette.mean_alpha", dflt("cfd.couette.mean_alpha", 0.5), alpha});
   } else if (s.scene == "disc_impeller") {
     const cfd::DiscImpellerSpec& d = s.disc;
-    const double R = 0.5 * d.vessel_diameter;
+    x.domain = Domain::vessel;
     x.alpha = d.bed_alpha;
-    x.length = std::min(R, d.vessel_height);
-    x.speed = std::abs(d.angular_speed) * R;
-    x.volume = std::numbers::pi * R * R * d.vessel_height;
+    x.a = 0.5 * d.vessel_diameter;
+    x.b = d.vessel_height;
+    x.speed = d.angular_speed;
     x.theta0 = s.theta0;
-    domain = "the vessel's radius and height";
-    suspects.push_back({"cfd.disc_impeller.speed", set_default("cfd.disc_impeller.speed", 80.0), scale_speed});
-    for (const char* key : {"cfd.disc_impeller.vessel_diameter", "cfd.disc_impeller.vessel_height"})
-      suspects.push_back({key, set_default(key, 0.06), scale_length});
+    suspects.push_back({"cfd.disc_impeller.speed", dflt("cfd.disc_impeller.speed", 80.0), speed});
+    suspects.push_back({"cfd.disc_impeller.vessel_diameter", 0.5 * dflt("cfd.disc_impeller.vessel_diameter", 0.072), a});
+    suspects.push_back({"cfd.disc_impeller.vessel_height", dflt("cfd.disc_impeller.vessel_height", 0.06), b});
+    suspects.push_back({"cfd.disc_impeller.bed_alpha", dflt("cfd.disc_impeller.bed_alpha", 0.58), alpha});
   } else if (s.scene == "homogeneous_cooling") {
     x.alpha = s.cooling.alpha;
     x.theta0 = s.cooling.theta0;
-    x.shear = 0.0;
-    suspects.push_back({"cfd.homogeneous_cooling.theta", set_default("cfd.homogeneous_cooling.theta", 0.01),
-                        [](Derived& y, double, double m) { y.theta0 = m; }});
+    suspects.push_back({"cfd.homogeneous_cooling.theta", dflt("cfd.homogeneous_cooling.theta", 0.01), [](Derived& y, double m) { y.theta0 = m; }});
+    suspects.push_back({"cfd.homogeneous_cooling.alpha", dflt("cfd.homogeneous_cooling.alpha", 0.3), alpha});
   } else {
     x.alpha = s.shear.alpha;
-    suspects.push_back({"cfd.simple_shear.shear_rate", set_default("cfd.simple_shear.shear_rate", 100.0), scale_speed});
+    x.speed = s.shear.shear_rate;
+    suspects.push_back({"cfd.simple_shear.shear_rate", dflt("cfd.simple_shear.shear_rate", 100.0), speed});
+    suspects.push_back({"cfd.simple_shear.alpha", dflt("cfd.simple_shear.alpha", 0.5), alpha});
   }
-  if (x.length > 0.0 && !(s.material.diameter < x.length))
-    throw c.error("material.diameter", fmt::format("a particle of d = {:g} m does not fit in the domain; allowed: 0 < d < {:g} m ({})", s.material.diameter,
-                                                   x.length, domain));
-  if (s.transient)
-    suspects.insert(suspects.begin(), {"cfd.transient.theta0", set_default("cfd.transient.theta0", 1e-4), [](Derived& y, double, double m) { y.theta0 = m; }});
-  const std::vector<Suspect> material = {
-      {"material.diameter", set_default("material.diameter", 1.3e-3), [](Derived& y, double, double m) { y.m.diameter = m; }},
-      {"material.density", set_default("material.density", 2500.0), [](Derived& y, double, double m) { y.m.density = m; }},
-      {"cfd.gas.density", set_default("cfd.gas.density", 1.2), [](Derived& y, double, double m) { y.gas.density = m; }},
-      {"cfd.gas.viscosity", set_default("cfd.gas.viscosity", 1.8e-5), [](Derived& y, double, double m) { y.gas.viscosity = m; }},
-      {"cfd.beta0.mean_mass", 0.0, [](Derived& y, double, double) { y.mean_mass = 0.0; }}};
-  suspects.insert(suspects.begin(), material.begin(), material.end());
+  if (s.transient) suspects.push_back({"cfd.transient.theta0", dflt("cfd.transient.theta0", 1e-4), [](Derived& y, double m) { y.theta0 = m; }});
+  const double floor_moderate = 1e-2 * scales(x).shear;  // shown only as the default's text
+  const std::vector<Suspect> common = {
+      {"material.diameter", dflt("material.diameter", 1.3e-3), [](Derived& y, double m) { y.m.diameter = m; }},
+      {"material.density", dflt("material.density", 2500.0), [](Derived& y, double m) { y.m.density = m; }},
+      {"cfd.gas.density", dflt("cfd.gas.density", 1.2), [](Derived& y, double m) { y.gas.density = m; }},
+      {"cfd.gas.viscosity", dflt("cfd.gas.viscosity", 1.8e-5), [](Derived& y, double m) { y.gas.viscosity = m; }},
+      {"cfd.friction.shear_floor", floor_moderate, [](Derived& y, double) { y.floor_default = true; }},
+      {"cfd.friction.fr", -1.0, [](Derived& y, double) { y.mc.friction_params.fr = -1.0; }},  // < 0: the law's default
+      {"cfd.beta0.mean_mass", 0.0, [](Derived& y, double) { y.mean_mass = 0.0; }}};
+  suspects.insert(suspects.begin(), common.begin(), common.end());
   check_derived(c, x, suspects);
 }
 }  // namespace
@@ -358,6 +421,9 @@ CfdSetup cfd_setup(const Case& c) {
                     at_end ? fmt::format("allowed: <= {:g} dt_max = {:g} s (more steps than that cannot finish)", kMaxSteps, kMaxSteps * s.dt_max)
                            : fmt::format("allowed: >= end / {:g} = {:g} s (more steps than that cannot finish)", kMaxSteps, t.end_time / kMaxSteps));
     }
+    s.dt_min = c.quantity("cfd.transient.dt_min");
+    if (!(t.end_time > s.dt_min))
+      throw c.error("cfd.transient.end", fmt::format("allowed: > dt_min = {:g} s (a run shorter than the smallest step)", s.dt_min));
     if (t.sample_interval < t.end_time / cfd::TransientControl::kMaxSamples)
       throw c.error("cfd.transient.sample_interval", fmt::format("allowed: >= end / {:g} = {:g} s (at most {:g} history rows; end = {:g} s)",
                                                                  cfd::TransientControl::kMaxSamples, t.end_time / cfd::TransientControl::kMaxSamples,
@@ -372,7 +438,6 @@ CfdSetup cfd_setup(const Case& c) {
     }
     s.cfl = c.real("cfd.transient.cfl");
     s.dt_initial = std::min(c.quantity("cfd.transient.dt_initial"), s.dt_max);
-    s.dt_min = c.quantity("cfd.transient.dt_min");
     if (!(s.dt_min <= s.dt_initial))
       throw c.error("cfd.transient.dt_min", fmt::format("dt_min = {:g} s; allowed: <= dt_initial = {:g} s", s.dt_min, s.dt_initial));
     s.theta0 = c.quantity("cfd.transient.theta0");
@@ -382,7 +447,7 @@ CfdSetup cfd_setup(const Case& c) {
   }
   fp.shear_floor = s.shear_floor_default ? 1e-2 * std::abs(shear_scale) : c.quantity("cfd.friction.shear_floor");
   if (!(fp.shear_floor > 0.0)) fp.shear_floor = 1e-3;
-  check_scales(c, s, shear_scale);
+  check_scales(c, s);
   try {
     s.closures = std::make_unique<cfd::Closures>(m, mc);
   } catch (const std::invalid_argument& e) {

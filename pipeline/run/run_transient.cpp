@@ -233,9 +233,30 @@ int run_transient_case(const Case& c, CfdSetup& setup, const RunOptions& opt) {
     }
     write_atomically((dir / "snapshots" / fmt::format("flow_{:010.6f}s.vtu", t)).string(), [&](const std::string& p) { write_grid2d_vtu(p, g, ff); });
   };
+  // A numerical failure: the checkpoint and flow.failed.h5 hold the last good state, history.csv
+  // and flow_series.pvd what was reached; no flow.h5.
+  auto failed = [&](const std::string& why) {
+    checkpoint(prog);
+    try {
+      const cfd::TwoFluid2D last(sc.flow, prog.flow);
+      const cfd::FlowField ff = cfd::twofluid_flow_field(last, cl, setup.psi, setup.mean_mass);
+      write_atomically((dir / "flow.failed.h5").string(), [&](const std::string& p) { write_flow_h5(p, ff, case_text, "failed: " + why); });
+    } catch (const std::invalid_argument&) {
+      // a state whose derived fields are not finite is no FlowField; the checkpoint keeps it
+    }
+    write_text_atomically(dir / "history.csv", history_csv(prog.history, drive, domain_volume));
+    write_text_atomically(dir / "flow_series.pvd", pvd(dir / "snapshots"));
+    std::fprintf(stderr, "hsgsim: numerical failure: %s\nhsgsim: the last good state (t = %.6g s) is in %s and %s\n", why.c_str(), prog.flow.time,
+                 (dir / "flow.failed.h5").c_str(), (dir / "checkpoint.h5").c_str());
+    return 3;
+  };
   double next_snapshot = 0.0;
   if (!restart) {
-    snapshot(prog.flow.time, cfd::TwoFluid2D(sc.flow, prog.flow));
+    try {
+      snapshot(prog.flow.time, cfd::TwoFluid2D(sc.flow, prog.flow));
+    } catch (const cfd::TwoFluidFailure& f) {
+      return failed(f.what());
+    }
     next_snapshot = cfd::next_on_schedule(prog.flow.time, setup.snapshot_interval);
   } else if (!prog.history.empty()) {
     next_snapshot = cfd::next_on_schedule(prog.history.back().time, setup.snapshot_interval);
@@ -257,23 +278,6 @@ int run_transient_case(const Case& c, CfdSetup& setup, const RunOptions& opt) {
     }
   };
   if (!opt.quiet) std::printf("hsgsim: %s, to t = %.4g s\n", sc.what.c_str(), setup.control.end_time);
-  // A numerical failure: the checkpoint and flow.failed.h5 hold the last good state, history.csv
-  // and flow_series.pvd what was reached; no flow.h5.
-  auto failed = [&](const std::string& why) {
-    checkpoint(prog);
-    try {
-      const cfd::TwoFluid2D last(sc.flow, prog.flow);
-      const cfd::FlowField ff = cfd::twofluid_flow_field(last, cl, setup.psi, setup.mean_mass);
-      write_atomically((dir / "flow.failed.h5").string(), [&](const std::string& p) { write_flow_h5(p, ff, case_text, "failed: " + why); });
-    } catch (const std::invalid_argument&) {
-      // a state whose derived fields are not finite is no FlowField; the checkpoint keeps it
-    }
-    write_text_atomically(dir / "history.csv", history_csv(prog.history, drive, domain_volume));
-    write_text_atomically(dir / "flow_series.pvd", pvd(dir / "snapshots"));
-    std::fprintf(stderr, "hsgsim: numerical failure: %s\nhsgsim: the last good state (t = %.6g s) is in %s and %s\n", why.c_str(), prog.flow.time,
-                 (dir / "flow.failed.h5").c_str(), (dir / "checkpoint.h5").c_str());
-    return 3;
-  };
   cfd::TransientEnd end;
   try {
     end = cfd::run_transient(sc.flow, prog, setup.control, hooks);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <ostream>
 
 #include <gtest/gtest.h>
 
@@ -151,6 +152,7 @@ struct Extreme {
   double dt_min = 1e-10;            // [s]; dt_initial is at least this
   const char* failure = nullptr;    // the expected failure's message fragment; null: it runs to the end
 };
+void PrintTo(const Extreme& x, std::ostream* os) { *os << x.name; }  // for the test names' GetParam()
 class DiscExtremes : public ::testing::TestWithParam<Extreme> {};
 
 TEST_P(DiscExtremes, FiniteBoundedFieldsOrANamedFailure) {

@@ -133,21 +133,32 @@ TEST(CfdCase, DerivedQuantitiesMustBeFinite) {
   m = message("[material]\ndiameter = \"1e300 m\"\n[cfd]\nscene = \"simple_shear\"\n");
   expect_has(m, "cell.toml:2:");
   expect_has(m, "material.diameter");
-  expect_has(m, "the particle mass rho_s pi d^3 / 6 = inf kg is not finite; allowed: a value for which it is (the default: 1.3 mm)");
+  expect_has(m, "the particle mass rho_s pi d^3 / 6 = inf kg is not a finite, positive number; allowed: a value for which it is (the default: 1.3 mm)");
   m = message("[cfd]\nscene = \"homogeneous_cooling\"\n[cfd.models]\ntemperature = \"transport\"\n[cfd.homogeneous_cooling]\ntheta = \"1e300 m2/s2\"\n");
   expect_has(m, "cell.toml:6:");
   expect_has(m, "cfd.homogeneous_cooling.theta");
-  expect_has(m, "the collisional dissipation [W/m3] = inf");
+  expect_has(m, "the solids pressure p_s [Pa] = 1.72128e+303 at alpha = 0.3, Theta = 1e+300 m2/s2, shear rate 0 1/s, squared in the solvers' norms, is not finite");
+  expect_has(m, "allowed: a value for which it and its square (in the solvers' norms) are finite (the default: 0.01 m2/s2)");
   const std::string disc = "[cfd]\nscene = \"disc_impeller\"\n[cfd.disc_impeller]\nspeed = \"1e300 rpm\"\n";
   m = message(disc);
   expect_has(m, "cell.toml:4:");
   expect_has(m, "cfd.disc_impeller.speed");
-  expect_has(m, "is not finite; allowed: a value for which it is (the default: 800 rpm)");
+  expect_has(m, "is not finite; allowed: a value for which it and its square (in the solvers' norms) are finite (the default: 800 rpm)");
   m = message(disc, {"cfd.disc_impeller.speed=\"800 rpm\"", "cfd.transient.theta0=\"1e250 m2/s2\""});
   expect_has(m, "cfd.transient.theta0");
   m = message(disc, {"cfd.disc_impeller.speed=\"800 rpm\"", "cfd.gas.viscosity=\"1e306 Pa s\""});
   expect_has(m, "cfd.gas.viscosity");
   expect_has(m, "the drag coefficient [kg/(m3 s)] = inf");
+  // a shear floor that makes the frictional viscosity of the bed at rest infinite (was exit 1
+  // after the first snapshot), a friction coefficient whose stress overflows, a vessel too big
+  m = message(disc, {"cfd.disc_impeller.speed=\"800 rpm\"", "cfd.friction.shear_floor=\"1e-300 1/s\""});
+  expect_has(m, "--set: cfd.friction.shear_floor = \"1e-300 1/s\": the solids viscosity mu_s [Pa s] = inf at alpha = 0.58, Theta = 0.0001 m2/s2, shear rate 0 1/s");
+  m = message(disc, {"cfd.disc_impeller.speed=\"800 rpm\"", "cfd.friction.fr=\"1e300 Pa\""});
+  expect_has(m, "--set: cfd.friction.fr = \"1e300 Pa\": the solids pressure p_s [Pa] = 2.048e+304");
+  m = message(disc, {"cfd.disc_impeller.speed=\"800 rpm\"", "cfd.disc_impeller.vessel_diameter=\"1e300 m\""});
+  expect_has(m, "--set: cfd.disc_impeller.vessel_diameter = \"1e300 m\": the domain's volume [m3] = inf is not a finite, positive number");
+  m = message(kCouette, {"cfd.couette.mean_alpha=1e-300"});
+  expect_has(m, "--set: cfd.couette.mean_alpha = 1e-300: the reference granular temperature");
   EXPECT_EQ(message(disc, {"cfd.disc_impeller.speed=\"800 rpm\""}), "");
 }
 
