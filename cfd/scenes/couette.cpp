@@ -447,6 +447,7 @@ CouetteResult solve_couette(const CouetteSpec& spec, const Closures& closures) {
     total_iterations += rk.iterations;
     total_evals += rk.residual_evaluations;
     nr = rk;
+    if (rk.stopped) throw CouetteFailure("stopped on request (NewtonOptions::stop)", CouetteResult{});
     return rk.converged;
   };
   NewtonOptions quick = direct;

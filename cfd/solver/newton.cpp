@@ -76,6 +76,11 @@ NewtonResult newton_solve(NewtonProblem& p, Eigen::VectorXd& x, const NewtonOpti
   int it = 0;
   std::vector<double> history;
   for (; it < o.max_iterations; ++it, ++r.iterations) {
+    if (o.stop && o.stop()) {
+      r.stopped = true;
+      why1 = "stopped on request";
+      break;
+    }
     p.begin_iteration(x);
     if (!st.eval(x, F)) {
       why1 = "residual not finite";

@@ -21,6 +21,9 @@ struct NewtonOptions {
   double tolerance = 1e-9;    //!< converged when ||F||_inf <= tolerance (F is scaled to O(1))
   int max_iterations = 60;    //!< per solve (it stops earlier when it stagnates)
   double min_step = 1e-8;     //!< smallest line-search fraction before giving up
+  //! Asked before every iteration: true ends the solve (NewtonResult::stopped), e.g. on
+  //! Ctrl-C or a wall-clock limit; empty: never.
+  std::function<bool()> stop;
 };
 
 struct NewtonResult {
@@ -28,6 +31,7 @@ struct NewtonResult {
   int iterations = 0;
   int residual_evaluations = 0;
   double residual = 0.0;      //!< ||F||_inf at the end
+  bool stopped = false;       //!< NewtonOptions::stop asked it to end
   std::string message;        //!< why it stopped
   Eigen::Index worst = -1;    //!< index of the largest |F| component at the end
 };

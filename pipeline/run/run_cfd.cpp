@@ -91,12 +91,14 @@ int run_cfd_case(const Case& c, const RunOptions& opt) {
   if (!opt.restart_dir.empty()) throw InputError(fmt::format("--restart: scene {} is not transient; it has no checkpoints", setup.scene));
 
   if (setup.scene == "couette") {
-    const cfd::CouetteSpec& s = setup.couette;
+    cfd::CouetteSpec s = setup.couette;
+    s.newton.stop = [] { return stop_requested(); };  // Ctrl-C / --max-wall between Newton iterations
     const bool annular = s.geometry == cfd::CouetteGeometry::annular;
     cfd::CouetteResult r;
     try {
       r = cfd::solve_couette(s, cl);
     } catch (const cfd::CouetteFailure& f) {
+      if (stop_requested()) return stopped("steady Couette solve", opt);
       const cfd::CouetteResult& last = f.last_state();
       std::string hint;
       if (cl.algebraic_temperature())

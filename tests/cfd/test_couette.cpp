@@ -255,3 +255,22 @@ TEST(Couette, NormalStressClosureReproducesTheMeanAlphaSolution) {
   EXPECT_NEAR(by_load.mean_alpha, 0.45, 1e-7);
   EXPECT_NEAR(by_load.torque / by_alpha.torque, 1.0, 1e-6);
 }
+
+TEST(Couette, AStopRequestEndsTheSolveBetweenNewtonIterations) {
+  // NewtonOptions::stop (Ctrl-C, --max-wall) is asked before every iteration of every
+  // Newton solve of the strategy (direct, grid sequencing, continuation)
+  const Closures cl = closures();
+  CouetteSpec s = annular(0.5, 40);
+  int asked = 0;
+  s.newton.stop = [&] { return ++asked > 3; };
+  try {
+    (void)solve_couette(s, cl);
+    FAIL() << "the solve ignored the stop request";
+  } catch (const CouetteFailure& f) {
+    EXPECT_NE(std::string(f.what()).find("stopped on request"), std::string::npos) << f.what();
+  }
+  EXPECT_EQ(asked, 4);  // asked once more after it first said stop, by the iteration it ended
+  s.newton.stop = [] { return false; };
+  const CouetteResult r = solve_couette(s, cl);  // a stop that never asks changes nothing
+  EXPECT_TRUE(r.newton.converged);
+}
