@@ -1,6 +1,8 @@
 #include "pipeline/io/h5.hpp"
 
 #include <cstdlib>
+#include <stdexcept>
+#include <string>
 
 namespace hsgsim::pipeline::h5 {
 
@@ -20,7 +22,12 @@ std::string read_text(const H5::Group& g, const std::string& name) {
   std::string v;
   if (g.nameExists(name)) {
     const H5::DataSet d = g.openDataSet(name);
-    d.read(v, d.getStrType());
+    if (d.getTypeClass() != H5T_STRING) throw std::runtime_error(name + ": not a string dataset");
+    const H5::StrType t = d.getStrType();
+    if (d.getSpace().getSimpleExtentNpoints() != 1) throw std::runtime_error(name + ": not a single string");
+    if (!t.isVariableStr() && t.getSize() > d.getStorageSize() + (std::size_t{1} << 20))
+      throw std::runtime_error(name + ": declares a string of " + std::to_string(t.getSize()) + " bytes that the file does not store");
+    d.read(v, t);
   } else {
     const H5::Attribute a = g.openAttribute(name);
     a.read(a.getStrType(), v);
@@ -54,13 +61,37 @@ void write_strings(H5::Group& g, const std::string& name, const std::vector<std:
   if (!p.empty()) d.write(p.data(), t);
 }
 
+namespace {
+// The element count of a dataset, refused (std::runtime_error naming it) when its rank is
+// not `rank` (-1: any) or when it declares more values than the file stores: hsgsim writes
+// contiguous, uncompressed datasets, so a declared extent beyond the stored bytes is a
+// damaged or hostile file, and allocating it would exhaust memory.
+std::size_t checked_count(const H5::DataSet& d, const std::string& name, int rank, std::size_t value_size, std::vector<hsize_t>* dims) {
+  const H5::DataSpace s = d.getSpace();
+  const int nd = s.getSimpleExtentNdims();
+  if (nd < 0 || nd > 8 || (rank >= 0 && nd != rank))
+    throw std::runtime_error(name + ": a dataset of rank " + std::to_string(nd) + (rank >= 0 ? ", expected " + std::to_string(rank) : ""));
+  std::vector<hsize_t> dd(static_cast<std::size_t>(nd));
+  if (nd > 0) s.getSimpleExtentDims(dd.data());
+  std::size_t n = 1;
+  for (const hsize_t v : dd) {
+    if (v != 0 && n > (std::size_t{1} << 40) / v) throw std::runtime_error(name + ": the declared extent is too large");
+    n *= static_cast<std::size_t>(v);
+  }
+  const hsize_t stored = d.getStorageSize();
+  if (n > 0 && n * value_size > stored + (std::size_t{1} << 20))
+    throw std::runtime_error(name + ": declares " + std::to_string(n) + " values but the file stores only " + std::to_string(stored) +
+                             " bytes of it");
+  if (dims) *dims = dd;
+  return n;
+}
+}  // namespace
+
 std::vector<double> read(const H5::Group& g, const std::string& name, std::vector<hsize_t>* dims) {
   const H5::DataSet d = g.openDataSet(name);
-  const H5::DataSpace s = d.getSpace();
-  std::vector<hsize_t> dd(static_cast<std::size_t>(s.getSimpleExtentNdims()));
-  s.getSimpleExtentDims(dd.data());
-  std::size_t n = 1;
-  for (auto v : dd) n *= v;
+  if (d.getTypeClass() != H5T_FLOAT && d.getTypeClass() != H5T_INTEGER) throw std::runtime_error(name + ": not a numeric dataset");
+  std::vector<hsize_t> dd;
+  const std::size_t n = checked_count(d, name, -1, d.getDataType().getSize(), &dd);
   std::vector<double> out(n);
   if (n) d.read(out.data(), H5::PredType::NATIVE_DOUBLE);
   if (dims) *dims = dd;
@@ -69,9 +100,9 @@ std::vector<double> read(const H5::Group& g, const std::string& name, std::vecto
 
 std::vector<std::string> read_strings(const H5::Group& g, const std::string& name) {
   const H5::DataSet d = g.openDataSet(name);
-  const H5::DataSpace s = d.getSpace();
-  hsize_t n = 0;
-  s.getSimpleExtentDims(&n);
+  if (d.getTypeClass() != H5T_STRING) throw std::runtime_error(name + ": not a string dataset");
+  // variable-length strings store 16 bytes per value in the dataset itself
+  const hsize_t n = checked_count(d, name, 1, 1, nullptr);
   const H5::StrType t(H5::PredType::C_S1, H5T_VARIABLE);
   std::vector<char*> p(n, nullptr);
   if (n) d.read(p.data(), t);
