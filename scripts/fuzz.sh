@@ -12,7 +12,8 @@
 #     -n  do not merge new entries back into tests/fuzz/corpus
 #     TARGET  case units vtk vtu vtm flow_h5 checkpoint (default: all)
 # Each input gets 10 s (-timeout) and 2048 MB (-rss_limit_mb, -malloc_limit_mb), leak
-# detection is on. Exit status 1 when anything was found.
+# detection is on (tests/fuzz/lsan.supp: the third-party leaks). Exit status 1 when anything
+# was found.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -63,22 +64,46 @@ run_one() {
     flow_h5 | checkpoint | vtm) args+=(-max_len=65536) ;;
     *) args+=(-max_len=16384) ;;
   esac
-  TMPDIR=$(realpath "$work/tmp") ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:symbolize=1 \
-    UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  export TMPDIR ASAN_OPTIONS UBSAN_OPTIONS LSAN_OPTIONS
+  TMPDIR=$(realpath "$work/tmp")
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:symbolize=1
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+  LSAN_OPTIONS=suppressions=$(realpath tests/fuzz/lsan.supp):print_suppressions=0
+  local common=(-timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 -detect_leaks=1 -print_final_stats=1
+                -artifact_prefix="$work/artifacts/" "${args[@]}")
+  if [[ $JOBS -gt 1 ]]; then
+    # fork mode: JOBS workers; a crash, hang, leak or OOM is saved and the campaign goes on
     "$BUILD/tests/fuzz/fuzz_$t" -fork="$JOBS" -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1 \
-    -max_total_time="$SECONDS_PER" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 -detect_leaks=1 \
-    -print_final_stats=1 -artifact_prefix="$work/artifacts/" "${args[@]}" "$work/corpus" >"$work/log" 2>&1 || true
+      -max_total_time="$SECONDS_PER" "${common[@]}" "$work/corpus" >"$work/log" 2>&1 || true
+  else
+    # one worker: libFuzzer itself (twice the inputs per second of -fork=1, which restarts its
+    # job every few seconds), started again after a finding until the time is used up
+    local end=$((SECONDS + SECONDS_PER)) left
+    : >"$work/log"
+    while left=$((end - SECONDS)); [[ $left -gt 0 ]]; do
+      local t0=$SECONDS
+      "$BUILD/tests/fuzz/fuzz_$t" -max_total_time="$left" "${common[@]}" "$work/corpus" >>"$work/log" 2>&1 || true
+      if [[ $((SECONDS - t0)) -lt 10 && $left -gt 10 ]]; then
+        echo "fuzz.sh: $t stopped within 10 s of its start: an input of the corpus or regressions has a finding" | tee -a "$work/log"
+        break
+      fi
+    done
+  fi
   if [[ $MERGE == 1 ]]; then
-    TMPDIR=$(realpath "$work/tmp") "$BUILD/tests/fuzz/fuzz_$t" -merge=1 -timeout=10 -rss_limit_mb=2048 "${args[@]}" \
+    "$BUILD/tests/fuzz/fuzz_$t" -merge=1 -timeout=10 -rss_limit_mb=2048 "${args[@]}" \
       "tests/fuzz/corpus/$t" "$work/corpus" >"$work/merge.log" 2>&1 || true
   fi
 }
 
 report() {
-  local t=$1 work=$BUILD/fuzz-work/$1 last execs corpus found
-  # fork mode's status lines: "#<execs>: cov: .. ft: .. corp: <n> exec/s: .. oom/timeout/crash: a/b/c time: ..s"
-  last=$(grep -E '^#[0-9]+: cov:' "$work/log" | tail -1 || true)
-  execs=$(sed -nE 's/^#([0-9]+):.*/\1/p' <<<"$last")
+  local t=$1 work=$BUILD/fuzz-work/$1 execs corpus found
+  if [[ $JOBS -gt 1 ]]; then
+    # fork mode's status lines: "#<execs>: cov: .. corp: <n> exec/s: .. oom/timeout/crash: a/b/c time: ..s"
+    execs=$(grep -E '^#[0-9]+: cov:' "$work/log" | tail -1 | sed -nE 's/^#([0-9]+):.*/\1/p')
+  else
+    # every run's final statistics
+    execs=$(awk '/^stat::number_of_executed_units:/ {n += $2} END {print n + 0}' "$work/log")
+  fi
   corpus=$(find "$work/corpus" -type f | wc -l)
   local crash timeout leak oom
   crash=$(find "$work/artifacts" -name 'crash-*' | wc -l)

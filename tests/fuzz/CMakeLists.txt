@@ -40,6 +40,7 @@ foreach(t IN LISTS HSGSIM_FUZZ_TARGETS)
     add_dependencies(fuzz_replay fuzz_replay_${t})
     add_test(NAME fuzz.${t} COMMAND fuzz_replay_${t} --max-seconds=${replay_limit} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t}
              --if-exists=${CMAKE_CURRENT_SOURCE_DIR}/regressions/${t})
-    set_tests_properties(fuzz.${t} PROPERTIES LABELS "unit;fuzz" TIMEOUT 900)
+    set_tests_properties(fuzz.${t} PROPERTIES LABELS "unit;fuzz" TIMEOUT 900
+                         ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
   endif()
 endforeach()

@@ -33,9 +33,11 @@ const std::string& scratch_dir() {
   static const std::string dir = [] {
     const fs::path d = fs::temp_directory_path() / ("hsgsim_fuzz_" + std::to_string(::getpid()));
     fs::create_directories(d);
-    std::atexit(remove_scratch);
     return d.string();
   }();
+  // registered after `dir` is made, so it runs before `dir` is destroyed
+  static const bool removed_at_exit = std::atexit(remove_scratch) == 0;
+  (void)removed_at_exit;
   return dir;
 }
 
