@@ -17,6 +17,7 @@
 #include <stdexcept>
 #include <string_view>
 
+#include <vtkBase64Utilities.h>
 #include <vtkCallbackCommand.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
@@ -25,6 +26,8 @@
 #include <vtkDataSet.h>
 #include <vtkIdList.h>
 #include <vtkIdTypeArray.h>
+#include <vtkTypeInt32Array.h>
+#include <vtkTypeInt64Array.h>
 #include <vtkInformationDoubleKey.h>
 #include <vtkInformationDoubleVectorKey.h>
 #include <vtkInformationIdTypeKey.h>
@@ -97,14 +100,27 @@ std::string upper(std::string_view s) {
 // VTK reports through events on the object and, for objects nobody observes (a reader's
 // own parser, the generic warnings of the legacy array reader), through the global output
 // window. Both are collected here for the time of one read, and nothing is printed.
+struct Messages {
+  std::string errors, warnings;
+  void add(bool error, const char* t) {
+    std::string& s = error ? errors : warnings;
+    if (t && s.size() < 4000) (s += t) += ' ';
+  }
+  void clear() { errors.clear(), warnings.clear(); }
+  // an error, or a warning about an error (the legacy reader's "Error reading ascii data")
+  [[nodiscard]] bool failed() const { return !errors.empty() || warnings.find("rror") != std::string::npos; }
+};
+
 class CaptureWindow : public vtkOutputWindow {
  public:
   static CaptureWindow* New();
   vtkTypeMacro(CaptureWindow, vtkOutputWindow)
-  void DisplayText(const char* t) override {
-    if (t && text.size() < 4000) (text += t) += ' ';
-  }
-  std::string text;
+  void DisplayText(const char* t) override { text.add(false, t); }
+  void DisplayErrorText(const char* t) override { text.add(true, t); }
+  void DisplayWarningText(const char* t) override { text.add(false, t); }
+  void DisplayGenericWarningText(const char* t) override { text.add(false, t); }
+  void DisplayDebugText(const char*) override {}
+  Messages text;
 };
 vtkStandardNewMacro(CaptureWindow);
 
@@ -124,11 +140,35 @@ struct Quiet {
   Quiet& operator=(const Quiet&) = delete;
 };
 
+// VTK's message without its source location and object address ("ERROR: In file.cxx, line
+// 12\nvtkXMLParser (0x55..): "), blanks squeezed
+std::string clean(std::string_view t) {
+  std::string out;
+  for (std::size_t i = 0; i < t.size();) {
+    if (t.compare(i, 7, "ERROR: ") == 0 || t.compare(i, 9, "Warning: ") == 0 || t.compare(i, 17, "Generic Warning: ") == 0) {
+      const std::size_t nl = t.find('\n', i);
+      i = nl == std::string_view::npos ? t.size() : nl + 1;
+      continue;
+    }
+    if (t.compare(i, 4, " (0x") == 0) {  // "vtkClass (0x...): "
+      const std::size_t close = t.find("): ", i);
+      if (close != std::string_view::npos && close - i < 24) {
+        while (!out.empty() && out.back() != ' ' && out.back() != ';') out.pop_back();
+        i = close + 3;
+        continue;
+      }
+    }
+    const char c = t[i++] == '\n' ? ' ' : t[i - 1];
+    if (!(c == ' ' && (out.empty() || out.back() == ' '))) out += c;
+  }
+  while (!out.empty() && out.back() == ' ') out.pop_back();
+  return out;
+}
+
 struct Errors {
-  std::string text;
-  static void on(vtkObject*, unsigned long, void* self, void* data) {
-    auto* e = static_cast<Errors*>(self);
-    if (data && e->text.size() < 2000) (e->text += static_cast<const char*>(data)) += ' ';
+  Messages text;
+  static void on(vtkObject*, unsigned long event, void* self, void* data) {
+    static_cast<Errors*>(self)->text.add(event == vtkCommand::ErrorEvent, static_cast<const char*>(data));
   }
 };
 
@@ -310,15 +350,23 @@ class LegacyScan {
                start);
         if (out) {
           out->reserve(static_cast<std::size_t>(n));
-          for (std::int64_t i = 0; i < n; ++i) {  // big-endian
-            std::uint64_t u = 0;
-            for (int b = 0; b < ty.bytes; ++b) u = (u << 8) | static_cast<unsigned char>(s_[pos_ + static_cast<std::size_t>(i * ty.bytes + b)]);
-            std::int64_t x = 0;
-            if (ty.bytes == 4) x = static_cast<std::int32_t>(static_cast<std::uint32_t>(u));
-            else if (ty.bytes == 8) x = static_cast<std::int64_t>(u);
-            else if (ty.bytes == 2) x = static_cast<std::int16_t>(static_cast<std::uint16_t>(u));
-            else x = static_cast<std::int8_t>(static_cast<std::uint8_t>(u));
-            out->push_back(x);
+          const char* p = s_.data() + pos_;
+          for (std::int64_t i = 0; i < n; ++i, p += ty.bytes) {  // big-endian
+            if (ty.bytes == 4) {
+              std::uint32_t u;
+              std::memcpy(&u, p, 4);
+              out->push_back(static_cast<std::int32_t>(__builtin_bswap32(u)));
+            } else if (ty.bytes == 8) {
+              std::uint64_t u;
+              std::memcpy(&u, p, 8);
+              out->push_back(static_cast<std::int64_t>(__builtin_bswap64(u)));
+            } else if (ty.bytes == 2) {
+              std::uint16_t u;
+              std::memcpy(&u, p, 2);
+              out->push_back(static_cast<std::int16_t>(__builtin_bswap16(u)));
+            } else {
+              out->push_back(static_cast<std::int8_t>(*p));
+            }
           }
         }
         pos_ += static_cast<std::size_t>(n) * static_cast<std::size_t>(ty.bytes);
@@ -445,20 +493,20 @@ class LegacyScan {
       return;
     }
     const std::int64_t n = count(kw + "'s number of cells"), size = count(kw + "'s size");
-    std::vector<std::int64_t> stream;
-    data(kInt, size, kw, &stream, false);
-    c.ids.reserve(static_cast<std::size_t>(size));
-    std::int64_t k = 0;
+    data(kInt, size, kw, &c.ids, false);  // [m, id_1 .. id_m] per cell, compacted in place to the ids
+    c.offsets.reserve(static_cast<std::size_t>(n) + 1);
+    std::int64_t k = 0, w = 0;
     for (std::int64_t i = 0; i < n; ++i) {
       if (k >= size) fail(fmt::format("{} declares {} cells in {} values, but the values end in cell {}", kw, n, size, i), c.at);
-      const std::int64_t m = stream[static_cast<std::size_t>(k)];
+      const std::int64_t m = c.ids[static_cast<std::size_t>(k)];
       if (m < 1 || m > size - k - 1)
         fail(fmt::format("{}: cell {} has {} points where {} values are left of the declared size {}", kw, i, m, size - k - 1, size), c.at);
-      c.ids.insert(c.ids.end(), stream.begin() + k + 1, stream.begin() + k + 1 + m);
-      c.offsets.push_back(static_cast<std::int64_t>(c.ids.size()));
+      for (std::int64_t j = 1; j <= m; ++j) c.ids[static_cast<std::size_t>(w++)] = c.ids[static_cast<std::size_t>(k + j)];
+      c.offsets.push_back(w);
       k += m + 1;
     }
     if (k != size) fail(fmt::format("{} declares size {} but its {} cells use {} values", kw, size, n, k), c.at);
+    c.ids.resize(static_cast<std::size_t>(w));
   }
 
   void geometry() {
@@ -504,7 +552,7 @@ class LegacyScan {
           if (!parse(t, kDouble, v)) fail(fmt::format("{}: '{}' is not a number", cut(k), cut(t)));
         }
       } else {
-        fail(fmt::format("'{}' is not a keyword of a {} here", cut(k), dataset_));
+        fail(fmt::format("'{}' is not a keyword of DATASET {} here", cut(k), upper(dataset_)));
       }
     }
   }
@@ -805,7 +853,8 @@ struct Xml {
     parser->SetIgnoreCharacterData(1);
     q.window->text.clear();
     if (!parser->Parse() || !(root = parser->GetRootElement()))
-      throw InputError(fmt::format("{}: not a VTK XML file: {}", path, cut(q.window->text.empty() ? "the XML does not parse" : q.window->text, 300)));
+      throw InputError(fmt::format("{}: not a VTK XML file: {}", path,
+                                   cut(q.window->text.errors.empty() ? "the XML does not parse" : clean(q.window->text.errors), 300)));
     if (!root->GetName() || std::strcmp(root->GetName(), "VTKFile") != 0)
       throw InputError(fmt::format("{}: not a VTK XML file: the root element is <{}>, not <VTKFile>", path, cut(root->GetName() ? root->GetName() : "")));
     const double f = root->GetAttribute("compressor") ? 1100.0 : 1.0;
@@ -871,6 +920,94 @@ void check_xml_counts(const std::string& path, const Xml& x) {
     }
     const std::int64_t per = tag == "PointData" || tag == "Points" ? it.np : tag == "CellData" ? it.nc : tag == "FieldData" ? 0 : -1;
     for (int i = e->GetNumberOfNestedElements() - 1; i >= 0; --i) stack.push_back({e->GetNestedElement(i), it.np, it.nc, per});
+  }
+}
+
+// A compressed array's data begin with a header (the number of blocks, the block size, the
+// last block's size, each block's compressed size) from which vtkXMLDataParser allocates
+// before it reads a byte (and divides by the block size): every header is read here first,
+// as VTK reads it, and bounded by the file.
+void check_data_headers(const std::string& path, const Xml& x, std::uintmax_t bytes) {
+  vtkXMLDataElement* root = x.root;
+  if (!root->GetAttribute("compressor")) return;  // uncompressed: VTK reads no more than the counts it allocated for
+  const char* ht = root->GetAttribute("header_type");
+  const std::size_t ws = ht && std::strcmp(ht, "UInt64") == 0 ? 8 : 4;
+  const char* bo = root->GetAttribute("byte_order");
+  const bool big = bo && std::strcmp(bo, "BigEndian") == 0;
+  const double limit_bytes = 1100.0 * static_cast<double>(bytes) + 1024.0;
+  std::ifstream in(path, std::ios::binary);
+  // n decoded bytes from file offset `at` (base64: VTK decodes groups of 4 characters)
+  auto read = [&](std::int64_t at, std::size_t n, bool b64, std::vector<unsigned char>& out) {
+    const std::size_t chars = b64 ? 4 * ((n + 2) / 3) : n;
+    if (at < 0 || static_cast<std::uintmax_t>(at) >= bytes || chars > bytes - static_cast<std::uintmax_t>(at)) return false;
+    std::vector<unsigned char> buf(chars);
+    in.clear();
+    in.seekg(at);
+    in.read(reinterpret_cast<char*>(buf.data()), static_cast<std::streamsize>(chars));
+    if (static_cast<std::size_t>(in.gcount()) != chars) return false;
+    if (!b64) {
+      out = std::move(buf);
+      return true;
+    }
+    out.assign(chars, 0);
+    if (vtkBase64Utilities::DecodeSafely(buf.data(), chars, out.data(), out.size()) < n) return false;
+    out.resize(n);
+    return true;
+  };
+  auto word = [&](const std::vector<unsigned char>& h, std::size_t i) {
+    std::uint64_t v = 0;
+    for (std::size_t b = 0; b < ws; ++b) v |= static_cast<std::uint64_t>(h[i * ws + (big ? ws - 1 - b : b)]) << (8 * b);
+    return v;
+  };
+  bool appended_b64 = true;
+  for (int i = 0; i < root->GetNumberOfNestedElements(); ++i) {
+    vtkXMLDataElement* e = root->GetNestedElement(i);
+    if (e->GetName() && std::strcmp(e->GetName(), "AppendedData") == 0 && e->GetAttribute("encoding"))
+      appended_b64 = std::strcmp(e->GetAttribute("encoding"), "raw") != 0;
+  }
+  const std::int64_t base = x.parser->GetAppendedDataPosition();
+  std::vector<vtkXMLDataElement*> stack{root};
+  while (!stack.empty()) {
+    vtkXMLDataElement* e = stack.back();
+    stack.pop_back();
+    for (int i = e->GetNumberOfNestedElements() - 1; i >= 0; --i) stack.push_back(e->GetNestedElement(i));
+    const std::string tag = e->GetName() ? e->GetName() : "";
+    const char* format = e->GetAttribute("format");
+    if ((tag != "DataArray" && tag != "Array") || !format) continue;
+    std::int64_t at = 0;
+    bool b64 = true;
+    if (std::strcmp(format, "appended") == 0) {
+      long long off = 0;
+      if (!e->GetScalarAttribute("offset", off)) continue;  // VTK reports it
+      at = base + off;
+      b64 = appended_b64;
+    } else if (std::strcmp(format, "binary") == 0) {  // inline: after the start tag and any spaces
+      in.clear();
+      in.seekg(e->GetXMLByteIndex());
+      char c = 0;
+      while (in.get(c) && c != '>') {
+      }
+      while (in.get(c) && (c == ' ' || c == '\t' || c == '\n' || c == '\r')) {  // vtkXMLDataElement::IsSpace
+      }
+      at = static_cast<std::int64_t>(in.tellg()) - 1;
+    } else {
+      continue;
+    }
+    const std::string name = fmt::format("<{} Name=\"{}\">", tag, cut(e->GetAttribute("Name") ? e->GetAttribute("Name") : ""));
+    auto fail = [&](const std::string& m) { throw InputError(fmt::format("{}: {}: {}", path, name, m)); };
+    std::vector<unsigned char> h;
+    if (!read(at, 3 * ws, b64, h)) fail("its compressed data header is cut off");
+    const std::uint64_t nb = word(h, 0), bs = word(h, 1), lbs = word(h, 2);
+    const double room = static_cast<double>(bytes - static_cast<std::uintmax_t>(at)) * (b64 ? 0.75 : 1.0);
+    if (static_cast<double>(nb) * static_cast<double>(ws) > room) fail(fmt::format("its header declares {} compressed blocks; the file ends before their sizes", nb));
+    if (nb == 0) continue;
+    if (bs == 0 || lbs > bs || static_cast<double>(bs) > limit_bytes ||
+        (static_cast<double>(nb) - 1.0) * static_cast<double>(bs) + static_cast<double>(lbs ? lbs : bs) > limit_bytes)
+      fail(fmt::format("its header declares {} blocks of {} bytes (the last {}): not a block size this file can hold", nb, bs, lbs));
+    if (!read(at, (3 + nb) * ws, b64, h)) fail("its compressed data header is cut off");
+    double total = 0;
+    for (std::uint64_t b = 0; b < nb; ++b) total += static_cast<double>(word(h, 3 + b));
+    if (total > room) fail(fmt::format("its {} compressed blocks are {} bytes long, more than the file holds after them", nb, total));
   }
 }
 
@@ -944,10 +1081,11 @@ Loaded load_vtm(const std::string& path, std::uintmax_t bytes, std::vector<std::
   }
 }
 
-std::string read_all(const std::string& path) {
+std::string read_all(const std::string& path, std::uintmax_t bytes) {
   std::ifstream in(path, std::ios::binary);
-  std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (!in.good() && !in.eof()) throw InputError(fmt::format("{}: cannot be read", path));
+  std::string s(static_cast<std::size_t>(bytes), '\0');
+  in.read(s.data(), static_cast<std::streamsize>(bytes));
+  if (!in || in.gcount() != static_cast<std::streamsize>(bytes)) throw InputError(fmt::format("{}: cannot be read", path));
   return s;
 }
 
@@ -965,9 +1103,12 @@ Loaded load(const std::string& path, std::vector<std::string>* notes, Quiet& q, 
   vtkSmartPointer<vtkDataObject> obj;
   q.window->text.clear();
   if (ext == ".vtk" && !leaf) {
-    LegacyScan scan(path, read_all(path));
-    scan.run();
-    const std::string& t = scan.dataset();
+    std::string t;
+    {
+      LegacyScan scan(path, read_all(path, bytes));
+      scan.run();
+      t = scan.dataset();
+    }
     if (t == "unstructured_grid") obj = run_legacy<vtkUnstructuredGridReader>(path, err);
     else if (t == "polydata") obj = run_legacy<vtkPolyDataReader>(path, err);
     else if (t == "structured_grid") obj = run_legacy<vtkStructuredGridReader>(path, err);
@@ -977,6 +1118,7 @@ Loaded load(const std::string& path, std::vector<std::string>* notes, Quiet& q, 
     {
       const Xml x(path, bytes, q);
       check_xml_counts(path, x);
+      check_data_headers(path, x, bytes);
       if (ext == ".vtu") {
         vtkNew<CheckedUGReader> r;
         r->limit = x.limit;
@@ -992,8 +1134,8 @@ Loaded load(const std::string& path, std::vector<std::string>* notes, Quiet& q, 
                                  leaf ? "blocks of .vtu, .vtr, .vts, .vti" : ".h5 (hsgsim flow.h5), .vtu, .vtr, .vtm, .vtk"));
   }
   if (!problem.empty()) throw InputError(fmt::format("{}: {}", path, problem));
-  const std::string errors = err.text + q.window->text;
-  if (errors.find("rror") != std::string::npos) throw InputError(fmt::format("{}: VTK could not read it: {}", path, cut(errors, 300)));
+  const std::string errors = clean(err.text.errors + q.window->text.errors + err.text.warnings + q.window->text.warnings);
+  if (err.text.failed() || q.window->text.failed()) throw InputError(fmt::format("{}: VTK could not read it: {}", path, cut(errors, 300)));
   Loaded l{vtkDataSet::SafeDownCast(obj), path};
   if (!l.ds || l.ds->GetNumberOfCells() == 0)
     throw InputError(fmt::format("{}: no cells could be read (empty or truncated file?){}", path, errors.empty() ? "" : ": " + cut(errors, 300)));
@@ -1015,15 +1157,22 @@ void check_structure(vtkDataSet* ds, const std::string& file) {
     if (!off || !conn || !types || off->GetNumberOfTuples() != nc + 1 || types->GetNumberOfTuples() < nc)
       fail(fmt::format("inconsistent cell arrays ({} offsets, {} types for {} cells)", off ? off->GetNumberOfTuples() : 0,
                        types ? types->GetNumberOfTuples() : 0, nc));
-    if (as_int(off->GetComponent(0, 0)) != 0) fail("the cell offsets do not begin with 0");
-    for (std::int64_t c = 0; c < nc; ++c)
-      if (as_int(off->GetComponent(c + 1, 0)) < as_int(off->GetComponent(c, 0))) fail(fmt::format("the cell offsets decrease at cell {}", c));
-    if (as_int(off->GetComponent(nc, 0)) != conn->GetNumberOfTuples())
-      fail(fmt::format("the last cell offset is {}; the connectivity has {} entries", as_int(off->GetComponent(nc, 0)), conn->GetNumberOfTuples()));
-    for (std::int64_t k = 0; k < conn->GetNumberOfTuples(); ++k) {
-      const auto id = as_int(conn->GetComponent(k, 0));
-      if (id < 0 || id >= np) fail(fmt::format("a cell refers to point {}; the file has {} points (0 to {})", id, np, np - 1));
-    }
+    // vtkCellArray stores both as vtkTypeInt32Array or both as vtkTypeInt64Array
+    auto check = [&](const auto* o, const auto* k, std::int64_t nk) {
+      if (o[0] != 0) fail("the cell offsets do not begin with 0");
+      for (std::int64_t c = 0; c < nc; ++c)
+        if (o[c + 1] < o[c]) fail(fmt::format("the cell offsets decrease at cell {}", c));
+      if (o[nc] != nk) fail(fmt::format("the last cell offset is {}; the connectivity has {} entries", o[nc], nk));
+      for (std::int64_t j = 0; j < nk; ++j)
+        if (k[j] < 0 || k[j] >= np) fail(fmt::format("a cell refers to point {}; the file has {} points (0 to {})", k[j], np, np - 1));
+    };
+    auto* o32 = vtkTypeInt32Array::SafeDownCast(off);
+    auto* k32 = vtkTypeInt32Array::SafeDownCast(conn);
+    auto* o64 = vtkTypeInt64Array::SafeDownCast(off);
+    auto* k64 = vtkTypeInt64Array::SafeDownCast(conn);
+    if (o32 && k32) check(o32->GetPointer(0), k32->GetPointer(0), k32->GetNumberOfTuples());
+    else if (o64 && k64) check(o64->GetPointer(0), k64->GetPointer(0), k64->GetNumberOfTuples());
+    else fail("cell arrays of an unexpected type");
     vtkIdTypeArray* faces = ug->GetFaces();
     vtkIdTypeArray* locs = ug->GetFaceLocations();
     for (std::int64_t c = 0; c < nc; ++c) {

@@ -18,8 +18,12 @@
 
 namespace hsgsim::pipeline {
 
-//! Throws std::runtime_error naming the file (and the field or cell) for an unreadable,
-//! empty or truncated file, an unsupported cell type or a field of the wrong shape.
+//! Any input, however malformed, gives either a FlowField or an InputError (pipeline/case/
+//! case.hpp) naming the file (file:line in an ASCII legacy file), the block or array, and the
+//! cell, face or point: an unreadable, empty or truncated file; a count that does not match
+//! the others or the file's size; a point id outside the points; a cell of an unsupported
+//! type or with the wrong number of points; a field with the wrong number of values or
+//! components, a NaN or inf value, alpha_s outside [0, 1]. Nothing is printed.
 [[nodiscard]] cfd::FlowField read_vtk_snapshot(const std::string& path, const std::map<std::string, std::string>& rename,
                                                std::vector<std::string>* notes = nullptr);
 
