@@ -936,7 +936,9 @@ void check_data_headers(const std::string& path, const Xml& x, std::uintmax_t by
   const bool big = bo && std::strcmp(bo, "BigEndian") == 0;
   const double limit_bytes = 1100.0 * static_cast<double>(bytes) + 1024.0;
   std::ifstream in(path, std::ios::binary);
-  // n decoded bytes from file offset `at` (base64: VTK decodes groups of 4 characters)
+  // n decoded bytes from file offset `at`, as VTK's input streams give them: base64 in groups
+  // of 4 characters, the stream ending at the first group that decodes to fewer than 3 bytes
+  // (a header VTK cannot read whole, it uses the previous array's: that crashed it)
   auto read = [&](std::int64_t at, std::size_t n, bool b64, std::vector<unsigned char>& out) {
     const std::size_t chars = b64 ? 4 * ((n + 2) / 3) : n;
     if (at < 0 || static_cast<std::uintmax_t>(at) >= bytes || chars > bytes - static_cast<std::uintmax_t>(at)) return false;
@@ -949,9 +951,14 @@ void check_data_headers(const std::string& path, const Xml& x, std::uintmax_t by
       out = std::move(buf);
       return true;
     }
-    out.assign(chars, 0);
-    if (vtkBase64Utilities::DecodeSafely(buf.data(), chars, out.data(), out.size()) < n) return false;
-    out.resize(n);
+    out.clear();
+    for (std::size_t k = 0; out.size() < n; k += 4) {
+      unsigned char o[3];
+      const int len = vtkBase64Utilities::DecodeTriplet(buf[k], buf[k + 1], buf[k + 2], buf[k + 3], o, o + 1, o + 2);
+      const std::size_t need = n - out.size();
+      if (static_cast<std::size_t>(len) < std::min<std::size_t>(need, 3)) return false;
+      out.insert(out.end(), o, o + std::min<std::size_t>(need, 3));
+    }
     return true;
   };
   auto word = [&](const std::vector<unsigned char>& h, std::size_t i) {
@@ -972,16 +979,18 @@ void check_data_headers(const std::string& path, const Xml& x, std::uintmax_t by
     stack.pop_back();
     for (int i = e->GetNumberOfNestedElements() - 1; i >= 0; --i) stack.push_back(e->GetNestedElement(i));
     const std::string tag = e->GetName() ? e->GetName() : "";
+    if (tag != "DataArray" && tag != "Array") continue;
+    // as vtkXMLReader decides: an offset means appended data, else format="binary" inline
+    // binary data, else ASCII (no header)
     const char* format = e->GetAttribute("format");
-    if ((tag != "DataArray" && tag != "Array") || !format) continue;
     std::int64_t at = 0;
     bool b64 = true;
-    if (std::strcmp(format, "appended") == 0) {
+    if (e->GetAttribute("offset")) {
       long long off = 0;
-      if (!e->GetScalarAttribute("offset", off)) continue;  // VTK reports it
+      e->GetScalarAttribute("offset", off);
       at = base + off;
       b64 = appended_b64;
-    } else if (std::strcmp(format, "binary") == 0) {  // inline: after the start tag and any spaces
+    } else if (format && std::strcmp(format, "binary") == 0) {  // inline: after the start tag and any spaces
       in.clear();
       in.seekg(e->GetXMLByteIndex());
       char c = 0;
@@ -1000,8 +1009,8 @@ void check_data_headers(const std::string& path, const Xml& x, std::uintmax_t by
     const std::uint64_t nb = word(h, 0), bs = word(h, 1), lbs = word(h, 2);
     const double room = static_cast<double>(bytes - static_cast<std::uintmax_t>(at)) * (b64 ? 0.75 : 1.0);
     if (static_cast<double>(nb) * static_cast<double>(ws) > room) fail(fmt::format("its header declares {} compressed blocks; the file ends before their sizes", nb));
-    if (nb == 0) continue;
-    if (bs == 0 || lbs > bs || static_cast<double>(bs) > limit_bytes ||
+    if (nb == 0 && lbs == 0) continue;  // empty (VTK reads nothing)
+    if (nb == 0 || bs == 0 || lbs > bs || static_cast<double>(bs) > limit_bytes ||
         (static_cast<double>(nb) - 1.0) * static_cast<double>(bs) + static_cast<double>(lbs ? lbs : bs) > limit_bytes)
       fail(fmt::format("its header declares {} blocks of {} bytes (the last {}): not a block size this file can hold", nb, bs, lbs));
     if (!read(at, (3 + nb) * ws, b64, h)) fail("its compressed data header is cut off");

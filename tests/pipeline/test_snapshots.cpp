@@ -4,6 +4,7 @@
 // bad files, each a clear error naming file and field.
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -654,4 +655,40 @@ TEST(Snapshots, TruncatedOrForeignHdf5FilesAreNamed) {
   } catch (const pipeline::InputError& err) {
     EXPECT_HAS(err.what(), "network.h5: /network/Q has 2 rows; expected K = 3 (from /network/volume)");
   }
+}
+
+// A compressed XML array's header (blocks, block size, last block size, compressed sizes) is
+// what VTK allocates from, and a header it cannot use made it read the previous array's
+// (a segfault, found by mutating a valid file); an impossible block count made it allocate
+// 11 GB. Both are named now.
+TEST(Snapshots, CompressedDataHeadersAreCheckedBeforeVtkReadsThem) {
+  vtkSmartPointer<vtkUnstructuredGrid> g = hexes(3, 2, 0.1).GetPointer();
+  vtkNew<vtkXMLUnstructuredGridWriter> w;
+  const std::string good = (test_dir() / "raw.vtu").string();
+  w->SetFileName(good.c_str());
+  w->SetInputData(g);
+  w->SetHeaderTypeToUInt32();
+  w->EncodeAppendedDataOff();  // raw appended data after '_'
+  ASSERT_EQ(w->Write(), 1);
+  EXPECT_EQ(pipeline::read_vtk_snapshot(good, {}).cells(), 6u);
+  std::ifstream in(good, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto name = text.find("Name=\"offsets\"");
+  const auto off = text.find("offset=\"", name);
+  ASSERT_NE(off, std::string::npos);
+  const std::size_t at = text.find('_', text.find("<AppendedData")) + 1 + std::stoul(text.substr(off + 8));
+  auto patched = [&](const std::string& file, std::uint32_t nb, std::uint32_t bs, std::uint32_t lbs) {
+    std::string t = text;
+    const std::uint32_t h[3] = {nb, bs, lbs};  // little-endian, as written here
+    std::memcpy(&t[at], h, sizeof h);
+    const std::string path = (test_dir() / file).string();
+    std::ofstream(path, std::ios::binary) << t;
+    return path;
+  };
+  EXPECT_HAS(input_error(patched("empty_blocks.vtu", 0, 32768, 5)),
+             "empty_blocks.vtu: <DataArray Name=\"offsets\">: its header declares 0 blocks of 32768 bytes (the last 5)");
+  EXPECT_HAS(input_error(patched("many_blocks.vtu", 1u << 30, 32768, 0)),
+             "many_blocks.vtu: <DataArray Name=\"offsets\">: its header declares 1073741824 compressed blocks; the file ends before their sizes");
+  EXPECT_HAS(input_error(patched("huge_block.vtu", 1, 4000000000u, 0)),
+             "huge_block.vtu: <DataArray Name=\"offsets\">: its header declares 1 blocks of 4000000000 bytes");
 }
