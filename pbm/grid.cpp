@@ -89,6 +89,18 @@ void split_axis(const Axis& a, int c, double v, int idx[2], double w[2]) {
 Split cell_average_split(const Grid& g, int ic, int jc, double x, double y) {
   Split s{};
   split_axis(g.solid(), ic, x, s.i, s.wi);
+  if (s.wi[0] < 1.0 && s.wi[1] == 0.0) {
+    // below the first solid pivot: fewer granules (x / x_0 of them) keep the solid mass, and
+    // they carry all the liquid, y x_0 / x each, so that the liquid mass is kept as well
+    y *= g.solid().pivot(0) / x;
+    jc = g.liquid().locate(y);
+    if (jc >= g.nl()) {  // that liquid lies beyond the grid: all of it goes outside
+      s.j[0] = s.j[1] = g.nl();
+      s.wj[0] = 1.0;
+      s.wj[1] = 0.0;
+      return s;
+    }
+  }
   split_axis(g.liquid(), jc, y, s.j, s.wj);
   return s;
 }

@@ -70,7 +70,8 @@ class Grid {
 //! weights w on pivots (i0..i0+1) x (j0..j0+1) reproduce number, x and y (and x*y)
 //! exactly. An index equal to the axis size means "beyond the grid". A point below the
 //! first solid pivot (only the initial distribution's part below it) has no pivot on its
-//! left: it is booked on the first pivot with its mass kept, its number scaled by x/x_0.
+//! left: it is booked on the first pivot with its number scaled by x/x_0, which keeps its
+//! solid mass, and with all its liquid (the liquid point scaled by x_0/x).
 struct Split {
   int i[2];
   int j[2];

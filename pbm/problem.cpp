@@ -128,7 +128,6 @@ std::vector<double> initial_state(const PbmSpec& s, const Model& m) {
         break;
     }
   }
-  for (double& v : y) v = std::max(v, 0.0);  // -0.0 from cancellation only
   return y;
 }
 
@@ -147,35 +146,122 @@ double reference_number(const PbmSpec& s, const std::vector<double>& y0, const M
   return ref > 0.0 ? ref : 1.0;
 }
 
-PbmResult integrate(const PbmSpec& s, Model& model, const Observer& observe) {
-  if (!(s.t_end > 0.0) || !std::isfinite(s.t_end))
-    throw std::invalid_argument(fmt::format("end time = {} s; allowed: finite and > 0", s.t_end));
-  if (s.outputs < 2) throw std::invalid_argument(fmt::format("outputs = {}; allowed: >= 2 (0 and the end time)", s.outputs));
-  PbmResult r;
-  std::vector<double> y0 = initial_state(s, model);
-  const double nref = reference_number(s, y0, model);
-  r.atol = s.atol ? *s.atol : 1e-10 * nref;
-  const Grid& g = model.grid();
-  const Layout& L = model.layout();
-  // absolute tolerances: numbers, and the outside masses scaled by the grid's largest pivots
+ReferenceMass reference_mass(const PbmSpec& s, const std::vector<double>& y0, const Model& m) {
+  ReferenceMass ref;
+  const Grid& g = m.grid();
+  const Layout& L = m.layout();
+  for (int k = 0; k < L.K; ++k) {
+    double xs = y0[L.out(k, kOutSolid)], yl = y0[L.out(k, kOutLiquid)];
+    for (int c = 0; c < L.cells; ++c) {
+      xs += y0[L.n(c, k)] * g.xs(c);
+      yl += y0[L.n(c, k)] * g.yl(c);
+    }
+    ref.solid = std::max(ref.solid, xs);
+    ref.liquid = std::max(ref.liquid, yl);
+  }
+  for (const auto& nu : s.nucleation) {
+    const double dur = std::min(nu.end, s.t_end) - nu.start;
+    if (dur > 0.0) {
+      ref.solid = std::max(ref.solid, nu.rate * dur * nu.solid_mass);
+      ref.liquid = std::max(ref.liquid, nu.rate * dur * nu.liquid_mass);
+    }
+  }
+  return ref;
+}
+
+std::vector<double> absolute_tolerances(const PbmSpec& s, const std::vector<double>& y0, const Model& m, double atol) {
+  const Grid& g = m.grid();
+  const Layout& L = m.layout();
+  const ReferenceMass ref = reference_mass(s, y0, m);
+  const double mref = ref.solid + ref.liquid;
+  std::vector<double> a(L.size(), atol);
+  double sum_x = 0.0, sum_y = 0.0;  // the cells' tolerances in mass
+  for (int c = 0; c < L.cells; ++c) {
+    const double per_granule = g.xs(c) + g.yl(c);
+    const double v = mref > 0.0 ? std::min(atol, 1e-8 * mref / per_granule) : atol;
+    for (int k = 0; k < L.K; ++k) a[L.n(c, k)] = v;
+    sum_x += v * g.xs(c);
+    sum_y += v * g.yl(c);
+  }
+  // the outside masses are the complement of the grid's (the invariants): as tight as the
+  // sum of the cells' mass tolerances
+  for (int k = 0; k < L.K; ++k) {
+    a[L.out(k, kOutSolid)] = sum_x;
+    a[L.out(k, kOutLiquid)] = sum_y > 0.0 ? sum_y : sum_x;
+  }
+  return a;
+}
+
+double absolute_tolerance(const PbmSpec& s, const std::vector<double>& y0, const Model& m) {
+  return s.atol ? *s.atol : 1e-10 * reference_number(s, y0, m);
+}
+
+IntegratorOptions integrator_options(const PbmSpec& s, const Model& m, const std::vector<double>& y0) {
+  const Grid& g = m.grid();
+  const Layout& L = m.layout();
   IntegratorOptions opt;
   opt.rtol = s.rtol;
   opt.eps_lin = s.eps_lin;
   opt.nonnegative = s.constraints;
+  opt.positivity_projection = !s.constraints;
   opt.max_steps = s.max_steps;
-  opt.atol.assign(L.size(), r.atol);
+  opt.atol = absolute_tolerances(s, y0, m, absolute_tolerance(s, y0, m));
+  // a section may undershoot 0 by its absolute tolerance (an error CVODE accepts); the
+  // outside accumulators, integrals of rates >= 0, never
+  opt.undershoot_allowed = opt.atol;
+  opt.invariant_metric.assign(L.size(), 1.0);
   for (int k = 0; k < L.K; ++k) {
-    opt.atol[L.out(k, kOutSolid)] = r.atol * g.solid().virtual_pivot();
-    opt.atol[L.out(k, kOutLiquid)] = r.atol * std::max(g.liquid().virtual_pivot(), g.solid().virtual_pivot() * 1e-3);
+    for (int q = 0; q < 3; ++q) opt.undershoot_allowed[L.out(k, q)] = 0.0;
+    for (int c = 0; c < L.cells; ++c) opt.invariant_metric[L.n(c, k)] = 1.0 / (g.xs(c) + g.yl(c));
+    opt.invariant_metric[L.out(k, kOutNumber)] = 1.0 / (g.solid().virtual_pivot() + g.liquid().virtual_pivot());
   }
+  return opt;
+}
+
+PbmResult integrate(const PbmSpec& s, Model& model, const Observer& observe, const StopRequest& stop) {
+  if (!(s.t_end > 0.0) || !std::isfinite(s.t_end))
+    throw std::invalid_argument(fmt::format("end time = {} s; allowed: finite and > 0", s.t_end));
+  if (s.outputs < 2) throw std::invalid_argument(fmt::format("outputs = {}; allowed: >= 2 (0 and the end time)", s.outputs));
+  PbmResult r;
+  const Grid& g = model.grid();
+  const Layout& L = model.layout();
+  std::vector<double> y0 = initial_state(s, model);
+  r.atol = absolute_tolerance(s, y0, model);
+  IntegratorOptions opt = integrator_options(s, model, y0);
+  r.tolerances = opt.atol;
+  // the stop request, and the grid's exhaustion (asked between internal steps)
+  std::string exhausted;
+  const auto& vol = model.volume();
+  opt.stop = [&](double t, std::span<const double> y) {
+    if (s.max_outside_fraction < 1.0) {
+      double in = 0.0, out = 0.0;
+      for (int k = 0; k < L.K; ++k) {
+        double ink = 0.0;
+        for (int c = 0; c < L.cells; ++c) ink += y[L.n(c, k)] * g.xs(c);
+        in += vol[static_cast<std::size_t>(k)] * ink;
+        out += vol[static_cast<std::size_t>(k)] * y[L.out(k, kOutSolid)];
+      }
+      if (out > s.max_outside_fraction * (in + out)) {
+        const double top = g.solid().pivot(g.ns() - 1);
+        exhausted = fmt::format(
+            "the grid is exhausted at t = {:.6g} s: {:.4g} % of the solid mass has left it through its largest sections (limit {:g} %), "
+            "so the granules in it no longer describe the vessel (its mass median lies beyond the largest solid pivot, {:.4g} kg, "
+            "d = {:.4g} mm); give the solid-mass grid more sections or a larger ratio, or check the aggregation and growth rates",
+            t, 100.0 * out / (in + out), 100.0 * s.max_outside_fraction, top, 1e3 * granule_diameter(top, 0.0, s.material));
+        return true;
+      }
+    }
+    return stop && stop(t);
+  };
   r.time.push_back(0.0);
   r.state.push_back(y0);
   if (observe && !observe(0.0, r.stats)) return r;
   CvodeIntegrator cv(model, 0.0, y0, opt);
   for (int o = 1; o < s.outputs; ++o) {
     const double t = s.t_end * o / (s.outputs - 1);
+    bool reached = false;
     try {
-      cv.advance(t);
+      reached = cv.advance(t);
     } catch (const SolverError& e) {
       r.failed = true;
       r.failure = e.what();
@@ -184,9 +270,21 @@ PbmResult integrate(const PbmSpec& s, Model& model, const Observer& observe) {
       r.stats = cv.stats();
       return r;
     }
+    r.stats = cv.stats();
+    if (!reached) {
+      r.last_good.assign(cv.state().begin(), cv.state().end());
+      if (!exhausted.empty()) {
+        r.failed = true;
+        r.failure = exhausted;
+        r.failure_time = cv.time();
+      } else {
+        r.stopped = true;
+        r.stop_time = cv.time();
+      }
+      return r;
+    }
     r.time.push_back(t);
     r.state.emplace_back(cv.state().begin(), cv.state().end());
-    r.stats = cv.stats();
     if (observe && !observe(t, r.stats)) break;
   }
   return r;

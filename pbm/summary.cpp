@@ -16,6 +16,49 @@ double moment(const Grid& g, const Layout& L, const double* y, int comp, int k, 
   return s;
 }
 
+Lowest lowest_number(const Grid& g, const Layout& L, const double* y) {
+  Lowest low;
+  bool first = true;
+  for (int c = 0; c < L.cells; ++c)
+    for (int k = 0; k < L.K; ++k) {
+      const double v = y[L.n(c, k)];
+      if (first || v < low.value) {
+        low = {v, k, c / g.nl(), c % g.nl()};
+        first = false;
+      }
+    }
+  return low;
+}
+
+Component component_of(const Grid& g, const Layout& L, std::size_t index) {
+  Component c;
+  if (index < L.number_size()) {
+    const auto cell = static_cast<int>(index / static_cast<std::size_t>(L.K));
+    c.compartment = static_cast<int>(index % static_cast<std::size_t>(L.K));
+    c.solid_section = cell / g.nl();
+    c.liquid_section = cell % g.nl();
+  } else if (index < L.size()) {
+    const std::size_t o = index - L.number_size();
+    c.compartment = static_cast<int>(o / 3);
+    c.outside = static_cast<int>(o % 3);
+  }
+  return c;
+}
+
+Bin pivot_bin(const Axis& a, int i) {
+  if (!a.tracked()) return {};
+  const int n = a.size();
+  const double x = a.pivot(i), half = std::sqrt(a.ratio());
+  auto between = [&](int lo) {  // the bound between pivots lo and lo + 1
+    const double p = a.pivot(lo), q = a.pivot(lo + 1);
+    return p > 0.0 ? std::sqrt(p * q) : a.edge(lo + 1);
+  };
+  Bin b;
+  b.lo = i > 0 ? between(i - 1) : (x > 0.0 ? x / half : 0.0);
+  b.hi = i + 1 < n ? between(i) : x * half;
+  return b;
+}
+
 double mass_percentile(const std::vector<SizeBin>& bins, double p) {
   // F(u), u = ln d, is piecewise linear: each bin adds slope m / (u_hi - u_lo) on its
   // interval (a zero-width bin adds a jump). Sweep the interval ends in order.
@@ -62,8 +105,8 @@ VesselSummary summarise(const Grid& g, const Layout& L, const std::vector<double
     s.liquid_mass += n * g.yl(c);
     if (n > 0.0) {
       const int i = c / g.nl(), j = c % g.nl();
-      dm.push_back({granule_diameter(g.solid().edge(i), g.liquid().edge(j), material),
-                    granule_diameter(g.solid().edge(i + 1), g.liquid().edge(j + 1), material), n * (g.xs(c) + g.yl(c))});
+      const Bin bx = pivot_bin(g.solid(), i), by = pivot_bin(g.liquid(), j);
+      dm.push_back({granule_diameter(bx.lo, by.lo, material), granule_diameter(bx.hi, by.hi, material), n * (g.xs(c) + g.yl(c))});
     }
   }
   for (int k = 0; k < L.K; ++k) {

@@ -69,6 +69,23 @@ Aggregation::Aggregation(const Grid& grid, const Kernel& kernel, std::vector<dou
     px_[q] = grid_.xs(pa[p]) + grid_.xs(pb[p]);
     py_[q] = grid_.yl(pa[p]) + grid_.yl(pb[p]);
   }
+  // For the preconditioner: the share of each pair's aggregate that its own split puts
+  // back on the pivot of each partner (a granule that takes up a much smaller one mostly
+  // stays in its section, so its birth there nearly cancels its death)
+  self_a_.assign(np, 0.0);
+  self_b_.assign(np, 0.0);
+  for (int c = 0; c < n; ++c)
+    for (auto q = static_cast<std::size_t>(start_[static_cast<std::size_t>(c)]); q < static_cast<std::size_t>(start_[static_cast<std::size_t>(c) + 1]); ++q) {
+      const Split sp = cell_average_split(grid_, c / grid_.nl(), c % grid_.nl(), px_[q], py_[q]);
+      for (int u = 0; u < 2; ++u)
+        for (int v = 0; v < 2; ++v) {
+          if (sp.i[u] >= grid_.ns() || sp.j[v] >= grid_.nl()) continue;
+          const int d = grid_.cell(sp.i[u], sp.j[v]);
+          const double wgt = sp.wi[u] * sp.wj[v];
+          if (d == a_[q]) self_a_[q] += wgt;
+          if (d == b_[q]) self_b_[q] += wgt;
+        }
+    }
   scratch_.resize(layout_.K, n);
   positive_.resize(layout_.K, n);
   births_ = pick_births(layout_.K);
@@ -214,6 +231,17 @@ void Aggregation::add_jacobian_diagonal(double, const double* yin, double* diag)
   for (int c = 0; c < n; ++c)
     for (int k = 0; k < K; ++k)
       diag[layout_.n(c, k)] -= scale_[static_cast<std::size_t>(k)] * (scratch_(k, c) + shape_(c, c) * N(k, c));
+  // births back into the partner's own cell: d(w beta N_a N_b)/dN_a = w beta N_b, times the
+  // share of the aggregate split onto a's pivot
+  for (std::size_t q = 0; q < a_.size(); ++q) {
+    if (self_a_[q] == 0.0 && self_b_[q] == 0.0) continue;
+    const int a = a_[q], b = b_[q];
+    for (int k = 0; k < K; ++k) {
+      const double r = scale_[static_cast<std::size_t>(k)] * w_[q];
+      diag[layout_.n(a, k)] += r * N(k, b) * self_a_[q] * (a == b ? 2.0 : 1.0);
+      if (a != b) diag[layout_.n(b, k)] += r * N(k, a) * self_b_[q];
+    }
+  }
 }
 
 void aggregation_rates_reference(const Grid& grid, const Kernel& kernel, const std::vector<double>& scale,

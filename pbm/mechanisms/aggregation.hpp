@@ -60,6 +60,7 @@ class Aggregation final : public Mechanism {
   // pairs with a target inside the grid, grouped by target: [start_[c], start_[c+1])
   std::vector<int> start_, a_, b_;
   std::vector<double> w_, px_, py_;  // w_ab * beta_hat_ab, pair solid and liquid mass
+  std::vector<double> self_a_, self_b_;  // share of the pair's split on a's and b's own pivot
   // pairs whose aggregate lies beyond the grid
   std::vector<int> out_a_, out_b_;
   std::vector<double> out_w_, out_px_, out_py_;
