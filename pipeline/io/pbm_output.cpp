@@ -14,6 +14,41 @@ std::vector<pbm::VesselSummary> summarise_outputs(const pbm::PbmSpec& s, const p
   return out;
 }
 
+PositivityReport positivity_report(const pbm::Model& m, const pbm::PbmResult& r) {
+  PositivityReport p;
+  const auto& g = m.grid();
+  const auto& L = m.layout();
+  for (std::size_t o = 0; o < r.state.size(); ++o) {
+    const pbm::Lowest low = pbm::lowest_number(g, L, r.state[o].data());
+    if (o == 0 || low.value < p.lowest.value) {
+      p.lowest = low;
+      p.lowest_output = static_cast<int>(o);
+    }
+  }
+  if (r.stats.undershoot_index >= 0) {
+    const auto j = static_cast<std::size_t>(r.stats.undershoot_index);
+    p.undershoot = pbm::component_of(g, L, j);
+    if (j < r.tolerances.size() && r.tolerances[j] > 0.0) p.undershoot_tolerance = r.stats.largest_undershoot / r.tolerances[j];
+  }
+  return p;
+}
+
+std::string describe_positivity(const pbm::PbmSpec& spec, const pbm::PbmResult& r, const PositivityReport& p) {
+  const auto& names = spec.network.name;
+  auto name = [&](int k) { return k >= 0 && static_cast<std::size_t>(k) < names.size() ? names[static_cast<std::size_t>(k)] : fmt::format("{}", k); };
+  std::string s = fmt::format("smallest section number in the outputs {:.3g} 1/m3 (atol {:.3g}) at section ({}, {}) of compartment '{}', t = {:.6g} s",
+                              p.lowest.value, r.atol, p.lowest.solid_section, p.lowest.liquid_section, name(p.lowest.compartment),
+                              p.lowest_output >= 0 && static_cast<std::size_t>(p.lowest_output) < r.time.size() ? r.time[static_cast<std::size_t>(p.lowest_output)] : 0.0);
+  if (r.stats.projections == 0) return s + "; no step went below 0";
+  const std::string where = p.undershoot.outside >= 0
+                                ? fmt::format("the {} outside the grid", p.undershoot.outside == pbm::kOutNumber ? "number" : p.undershoot.outside == pbm::kOutSolid ? "solid mass" : "liquid mass")
+                                : fmt::format("section ({}, {})", p.undershoot.solid_section, p.undershoot.liquid_section);
+  return s + fmt::format("; the positivity projection set {} step results below 0 to 0 keeping number and mass, the most negative {:.3g} "
+                         "({:.2g} of its absolute tolerance) at {} of compartment '{}', t = {:.6g} s",
+                         r.stats.projections, r.stats.largest_undershoot, -p.undershoot_tolerance, where, name(p.undershoot.compartment),
+                         r.stats.undershoot_time);
+}
+
 void write_pbm_h5(const std::string& file, const pbm::PbmSpec& s, const pbm::Model& m, const pbm::PbmResult& r,
                   const std::vector<pbm::VesselSummary>& sums, const PbmOutputInfo& info) {
   H5::Exception::dontPrint();
@@ -57,24 +92,27 @@ void write_pbm_h5(const std::string& file, const pbm::PbmSpec& s, const pbm::Mod
       h5::write(mom, fmt::format("M{}{}", a, b), v, {T, K}, a + b == 0 ? "1/m3" : fmt::format("kg{}/m3", a + b == 1 ? "" : std::to_string(a + b)));
     }
     H5::Group sum = f.createGroup("summary");
-    std::vector<double> d10, d50, d90, ms, ml, mo, no, nn;
-    double ymin = 0.0;
-    for (std::size_t o = 0; o < r.state.size(); ++o) {
-      const auto& vs = sums[o];
+    std::vector<double> d10, d50, d90, ms, ml, so, lo, no, nn;
+    for (const auto& vs : sums) {
       d10.push_back(vs.d10); d50.push_back(vs.d50); d90.push_back(vs.d90);
-      ms.push_back(vs.solid_mass); ml.push_back(vs.liquid_mass); mo.push_back(vs.outside_solid + vs.outside_liquid);
+      ms.push_back(vs.solid_mass); ml.push_back(vs.liquid_mass);
+      so.push_back(vs.outside_solid); lo.push_back(vs.outside_liquid);
       no.push_back(vs.outside_number); nn.push_back(vs.number);
-      for (double v : r.state[o]) ymin = std::min(ymin, v);
     }
     h5::write(sum, "d10", d10, {T}, "m");
     h5::write(sum, "d50", d50, {T}, "m");
     h5::write(sum, "d90", d90, {T}, "m");
     h5::write(sum, "total_solid_mass", ms, {T}, "kg");
     h5::write(sum, "total_liquid_mass", ml, {T}, "kg");
-    h5::write(sum, "mass_outside_grid", mo, {T}, "kg");
+    h5::write(sum, "mass_outside_grid", so, {T}, "kg");
+    h5::write(sum, "liquid_outside_grid", lo, {T}, "kg");
     h5::write(sum, "number_outside_grid", no, {T}, "1");
     h5::write(sum, "total_number", nn, {T}, "1");
-    h5::attribute(sum, "percentiles", "mass-based, equivalent sphere diameter of volume (m_s/rho_s + m_l/rho_l)/(1 - porosity)");
+    h5::attribute(sum, "percentiles", pbm::kPercentileMethod);
+    h5::attribute(sum, "outside_grid",
+                  "mass_outside_grid: solid mass, liquid_outside_grid: liquid mass [kg] that left the grid through its largest "
+                  "sections of either axis (or lay beyond it at t = 0): total_solid_mass + mass_outside_grid is the initial solid "
+                  "plus what nucleation added, and likewise for the liquid");
     H5::Group comp = f.createGroup("compartments");
     h5::write_strings(comp, "name", s.network.name);
     h5::write(comp, "volume", m.volume(), {K}, "m3");
@@ -83,9 +121,28 @@ void write_pbm_h5(const std::string& file, const pbm::PbmSpec& s, const pbm::Mod
     H5::Group solver = f.createGroup("solver");
     h5::write(solver, "steps", {static_cast<double>(r.stats.steps)}, {1});
     h5::write(solver, "rhs_evaluations", {static_cast<double>(r.stats.rhs_evals + r.stats.lin_rhs_evals)}, {1});
-    h5::write(solver, "min_number", {ymin}, {1}, "1/m3");
+    h5::write(solver, "gmres_iterations", {static_cast<double>(r.stats.lin_iters)}, {1});
     h5::write(solver, "atol", {r.atol}, {1}, "1/m3");
-    h5::attribute(solver, "note", "min_number: the most negative section value reached; CVODE accepts down to -0.1 atol");
+    if (!r.tolerances.empty()) {
+      std::vector<double> at;
+      for (int c = 0; c < L.cells; ++c) at.push_back(r.tolerances[L.n(c, 0)]);
+      h5::write(solver, "atol_sections", at, {ns, nl}, "1/m3");
+    }
+    const PositivityReport pr = positivity_report(m, r);
+    h5::write(solver, "min_number", {pr.lowest.value}, {1}, "1/m3");
+    h5::write_ints(solver, "min_number_at", {pr.lowest_output, pr.lowest.compartment, pr.lowest.solid_section, pr.lowest.liquid_section});
+    h5::write(solver, "largest_undershoot", {r.stats.largest_undershoot}, {1}, "1/m3");
+    h5::write_ints(solver, "undershoot_at", {pr.undershoot.compartment, pr.undershoot.solid_section, pr.undershoot.liquid_section, pr.undershoot.outside});
+    h5::write(solver, "undershoot_time", {r.stats.undershoot_time}, {1}, "s");
+    h5::write(solver, "undershoot_tolerance", {pr.undershoot_tolerance}, {1});
+    h5::write(solver, "positivity_corrections", {static_cast<double>(r.stats.projections)}, {1});
+    h5::attribute(solver, "note",
+                  "min_number: the smallest section number in /number, min_number_at its [output, compartment, solid section, liquid "
+                  "section]; largest_undershoot: the most negative value a step of the integrator produced (undershoot_at: "
+                  "[compartment, solid section, liquid section, outside accumulator or -1], undershoot_time; undershoot_tolerance: "
+                  "its size in units of that component's absolute tolerance), which the positivity projection set to 0 keeping "
+                  "number and mass (positivity_corrections: step attempts it corrected); atol_sections: the absolute tolerance "
+                  "of each section's number (atol, capped so that a section's mass error stays below 1e-8 of the reference mass)");
   } catch (const H5::Exception& e) {
     throw std::runtime_error(fmt::format("{}: HDF5 write failed: {}", file, e.getDetailMsg()));
   }
@@ -94,11 +151,12 @@ void write_pbm_h5(const std::string& file, const pbm::PbmSpec& s, const pbm::Mod
 void write_summary_csv(const std::string& file, const pbm::PbmResult& r, const std::vector<pbm::VesselSummary>& sums) {
   std::ofstream out(file);
   if (!out) throw std::runtime_error(fmt::format("{}: cannot write", file));
-  out << "time_s,d10_m,d50_m,d90_m,total_number_1,total_solid_mass_kg,total_liquid_mass_kg,mass_outside_grid_kg\n";
+  out << "time_s,d10_m,d50_m,d90_m,total_number_1,total_solid_mass_kg,total_liquid_mass_kg,mass_outside_grid_kg,"
+         "liquid_outside_grid_kg\n";
   for (std::size_t o = 0; o < r.time.size(); ++o) {
     const auto& vs = sums[o];
-    out << fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", r.time[o], vs.d10, vs.d50, vs.d90, vs.number,
-                       vs.solid_mass, vs.liquid_mass, vs.outside_solid + vs.outside_liquid);
+    out << fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", r.time[o], vs.d10, vs.d50, vs.d90,
+                       vs.number, vs.solid_mass, vs.liquid_mass, vs.outside_solid, vs.outside_liquid);
   }
   if (!out) throw std::runtime_error(fmt::format("{}: write failed", file));
 }

@@ -114,6 +114,9 @@ PbmSetup pbm_setup(const Case& c) {
   s.eps_lin = c.real("pbm.solver.linear_tolerance");
   s.max_steps = c.integer("pbm.solver.max_steps");
   s.constraints = c.string("pbm.solver.positivity") == "constraints";
+  // a run whose solid mass has mostly left the grid cannot report the vessel's d50 (it lies
+  // beyond the largest section) and would spend its time on the leftovers: it fails there
+  s.max_outside_fraction = 0.5;
 
   std::vector<const toml::table*> tables;
   s.network = network_from_case(c, tables);
