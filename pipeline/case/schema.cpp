@@ -213,7 +213,7 @@ std::vector<KeySpec> build() {
       num("pbm.initial.sigma_g", KeyType::real, "1.5", 1.5, 1, true, 10, false, "Geometric standard deviation (lognormal)."),
       other("pbm.initial.rows", KeyType::row_list, "table: [[solid_mass, liquid_mass, number], ...] in kg, kg, 1/m3 (numbers or unit strings)."),
       other("pbm.time", KeyType::table, "Time span."),
-      required(q("pbm.time.end", "s", "", std::nullopt, 0, true, "End of the simulated granulation.")),
+      required(q("pbm.time.end", "s", "", std::nullopt, 1e-6, false, "End of the simulated granulation (>= 1 us: shorter is below what the integrator can resolve from t = 0, and no granulation).")),
       num("pbm.time.outputs", KeyType::integer, "61", 61.0, 2, false, 100000, false, "Evenly spaced output times including 0 and end."),
       other("pbm.solver", KeyType::table, "CVODE (BDF, Newton-GMRES)."),
       num("pbm.solver.rtol", KeyType::real, "1e-6", 1e-6, 1e-14, false, 1e-2, false, "Relative tolerance."),

@@ -33,3 +33,7 @@ endforeach()
 add_test(NAME cli.hardening COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hardening_cli.sh $<TARGET_FILE:hsgsim>
          ${PROJECT_SOURCE_DIR}/cases ${CMAKE_CURRENT_BINARY_DIR}/hardening)
 set_tests_properties(cli.hardening PROPERTIES LABELS "e2e")
+# Bad input through every command: exit 2 with the place named, never 1, a signal or a hang.
+add_test(NAME cli.hostile_inputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile_cli.sh $<TARGET_FILE:hsgsim>
+         ${PROJECT_SOURCE_DIR}/cases ${CMAKE_CURRENT_BINARY_DIR}/hostile)
+set_tests_properties(cli.hostile_inputs PROPERTIES LABELS "e2e")
