@@ -39,12 +39,12 @@ std::string describe_positivity(const pbm::PbmSpec& spec, const pbm::PbmResult& 
   std::string s = fmt::format("smallest section number in the outputs {:.3g} 1/m3 (atol {:.3g}) at section ({}, {}) of compartment '{}', t = {:.6g} s",
                               p.lowest.value, r.atol, p.lowest.solid_section, p.lowest.liquid_section, name(p.lowest.compartment),
                               p.lowest_output >= 0 && static_cast<std::size_t>(p.lowest_output) < r.time.size() ? r.time[static_cast<std::size_t>(p.lowest_output)] : 0.0);
-  if (r.stats.projections == 0) return s + "; no step went below 0";
+  if (r.stats.projections == 0) return s + "; no step went below minus its absolute tolerance";
   const std::string where = p.undershoot.outside >= 0
                                 ? fmt::format("the {} outside the grid", p.undershoot.outside == pbm::kOutNumber ? "number" : p.undershoot.outside == pbm::kOutSolid ? "solid mass" : "liquid mass")
                                 : fmt::format("section ({}, {})", p.undershoot.solid_section, p.undershoot.liquid_section);
-  return s + fmt::format("; the positivity projection set {} step results below 0 to 0 keeping number and mass, the most negative {:.3g} "
-                         "({:.2g} of its absolute tolerance) at {} of compartment '{}', t = {:.6g} s",
+  return s + fmt::format("; in {} step results the positivity projection set what lay below minus its absolute tolerance to 0, keeping "
+                         "number and mass: the most negative {:.3g} 1/m3 ({:.2g} times its tolerance) at {} of compartment '{}', t = {:.6g} s",
                          r.stats.projections, r.stats.largest_undershoot, -p.undershoot_tolerance, where, name(p.undershoot.compartment),
                          r.stats.undershoot_time);
 }
