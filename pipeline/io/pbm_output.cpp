@@ -39,6 +39,7 @@ std::string describe_positivity(const pbm::PbmSpec& spec, const pbm::PbmResult& 
   std::string s = fmt::format("smallest section number in the outputs {:.3g} 1/m3 (atol {:.3g}) at section ({}, {}) of compartment '{}', t = {:.6g} s",
                               p.lowest.value, r.atol, p.lowest.solid_section, p.lowest.liquid_section, name(p.lowest.compartment),
                               p.lowest_output >= 0 && static_cast<std::size_t>(p.lowest_output) < r.time.size() ? r.time[static_cast<std::size_t>(p.lowest_output)] : 0.0);
+  if (spec.constraints) return s + "; positivity by CVODE's inequality constraints (pbm.solver.positivity)";
   if (r.stats.projections == 0) return s + "; no step went below minus its absolute tolerance";
   const std::string where = p.undershoot.outside >= 0
                                 ? fmt::format("the {} outside the grid", p.undershoot.outside == pbm::kOutNumber ? "number" : p.undershoot.outside == pbm::kOutSolid ? "solid mass" : "liquid mass")
