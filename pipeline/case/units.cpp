@@ -98,11 +98,14 @@ class Parser {
     if (p_ >= s_.size()) fail("a unit is missing");
     Quantity q;
     if (s_[p_] == '(') {
+      // each '(' is one level of recursion: a hostile unit of 200 000 '(' overflowed the stack
+      if (++depth_ > kMaxDepth) fail(fmt::format("parentheses nested deeper than {}", kMaxDepth));
       ++p_;
       q = expr();
       skip();
       if (p_ >= s_.size() || s_[p_] != ')') fail("missing ')'");
       ++p_;
+      --depth_;
     } else {
       const std::size_t b = p_;
       while (p_ < s_.size() && (std::isalpha(static_cast<unsigned char>(s_[p_])) || static_cast<unsigned char>(s_[p_]) >= 0x80)) ++p_;
@@ -151,6 +154,8 @@ class Parser {
 
   std::string_view s_;
   std::size_t p_ = 0;
+  static constexpr int kMaxDepth = 32;
+  int depth_ = 0;
 };
 }  // namespace
 

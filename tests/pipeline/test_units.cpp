@@ -66,3 +66,16 @@ TEST(Units, AValueThatOverflowsInSIIsRejected) {
     EXPECT_NE(std::string(e.what()).find("not a finite quantity in SI"), std::string::npos) << e.what();
   }
 }
+
+TEST(Units, DeepParenthesesAreAnErrorNotAStackOverflow) {
+  // found by fuzzing (tests/fuzz/regressions/units/): 200 000 nested '(' crashed hsgsim check
+  const std::string ok = "1 " + std::string(32, '(') + "m" + std::string(32, ')');
+  expect(ok.c_str(), 1, Dimension{{0, 1, 0}});
+  const std::string deep = "1 " + std::string(200000, '(') + "m" + std::string(200000, ')');
+  try {
+    (void)parse_quantity(deep);
+    FAIL() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("parentheses nested deeper than 32"), std::string::npos) << std::string(e.what()).substr(0, 200);
+  }
+}
