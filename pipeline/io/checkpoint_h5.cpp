@@ -175,10 +175,25 @@ class Reader {
   int nx_ = 0, ny_ = 0;
 };
 
-std::string read_attribute(const H5::H5Object& o, const std::string& name) {
+// One string attribute. H5Cpp's Attribute::read(type, std::string) trusts the file: a
+// variable-length string holding NULL (an attribute created and never written) crashed it in
+// strlen, and several variable-length strings would be written past its one pointer (found by
+// fuzzing: tests/fuzz/regressions/checkpoint/).
+std::string read_attribute(const Reader& rd, const H5::H5Object& o, const std::string& name) {
   const H5::Attribute a = o.openAttribute(name);
+  if (a.getTypeClass() != H5T_STRING) rd.fail("not a string attribute");
+  if (a.getSpace().getSimpleExtentNpoints() != 1) rd.fail("not a single string");
+  const H5::StrType t = a.getStrType();
   std::string v;
-  a.read(a.getStrType(), v);
+  if (t.isVariableStr()) {
+    char* p = nullptr;
+    a.read(t, static_cast<void*>(&p));
+    if (!p) rd.fail("a string that was never written");
+    v = p;
+    H5free_memory(p);
+  } else {
+    a.read(t, v);
+  }
   while (!v.empty() && v.back() == '\0') v.pop_back();
   return v;
 }
@@ -243,9 +258,9 @@ Checkpoint read_checkpoint_h5(const std::string& path) {
     rd.where = "/case_effective";
     if (root.nameExists("case_effective")) c.case_effective = h5::read_text(root, "case_effective");  // earlier formats: none
     rd.where = "attribute scene";
-    c.scene = read_attribute(root, "scene");
+    c.scene = read_attribute(rd, root, "scene");
     rd.where = "attribute grid";
-    const std::string grid = read_attribute(root, "grid");
+    const std::string grid = read_attribute(rd, root, "grid");
     if (!parse_grid(grid, c.nx, c.ny) || c.nx < 1 || c.ny < 1 || c.nx > kMaxCells1D || c.ny > kMaxCells1D)
       rd.fail(fmt::format("\"{}\"; allowed: \"nx x ny\" with 1 <= nx, ny <= {}", grid.substr(0, 40), kMaxCells1D));
     rd.set_grid(c.nx, c.ny);

@@ -263,5 +263,38 @@ TEST(Checkpoint, ATruncatedOrForeignFileNamesTheFile) {
   expect_has(read_error(h), h + ": /progress: cannot read it");
 }
 
+TEST(Checkpoint, AStringAttributeNeverWrittenOrOfSeveralStringsIsAnError) {
+  // found by fuzzing (tests/fuzz/regressions/checkpoint/): H5Cpp's read into a std::string
+  // crashed on both (strlen of NULL; several pointers written into one)
+  const H5::StrType vlen(H5::PredType::C_S1, H5T_VARIABLE);
+  const std::string f = written("vlen_null");
+  {
+    H5::H5File file(f, H5F_ACC_RDWR);
+    H5::Group root = file.openGroup("/");
+    root.removeAttr("scene");
+    (void)root.createAttribute("scene", vlen, H5::DataSpace(H5S_SCALAR));  // created, never written
+  }
+  expect_has(read_error(f), f + ": attribute scene: a string that was never written");
+  const std::string g = written("vlen_two");
+  {
+    H5::H5File file(g, H5F_ACC_RDWR);
+    H5::Group root = file.openGroup("/");
+    root.removeAttr("grid");
+    const hsize_t n = 2;
+    const char* v[2] = {"3 x 1", "3 x 1"};
+    root.createAttribute("grid", vlen, H5::DataSpace(1, &n)).write(vlen, v);
+  }
+  expect_has(read_error(g), g + ": attribute grid: not a single string");
+  const std::string h = written("number");
+  {
+    H5::H5File file(h, H5F_ACC_RDWR);
+    H5::Group root = file.openGroup("/");
+    root.removeAttr("scene");
+    const double x = 1.0;
+    root.createAttribute("scene", H5::PredType::NATIVE_DOUBLE, H5::DataSpace(H5S_SCALAR)).write(H5::PredType::NATIVE_DOUBLE, &x);
+  }
+  expect_has(read_error(h), h + ": attribute scene: not a string attribute");
+}
+
 }  // namespace
 }  // namespace hsgsim::pipeline
