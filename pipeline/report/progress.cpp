@@ -25,11 +25,11 @@ void Progress::update(double t, long steps) {
   else std::fprintf(stderr, "%s\n", line.c_str());
 }
 
-void Progress::finish(long steps) {
+void Progress::finish(long steps, const std::string& how) {
   if (quiet_) return;
   const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   if (tty_) std::fprintf(stderr, "\r\033[K");
-  std::fprintf(stderr, "%s: done, %ld steps in %.2f s\n", what_.c_str(), steps, el);
+  std::fprintf(stderr, "%s: %s, %ld steps in %.2f s\n", what_.c_str(), how.c_str(), steps, el);
 }
 
 }  // namespace hsgsim::pipeline

@@ -11,7 +11,8 @@ class Progress {
  public:
   Progress(std::string what, double t_end, bool quiet);
   void update(double t, long steps);
-  void finish(long steps);
+  //! The closing line: "done", or how it ended ("failed", "interrupted").
+  void finish(long steps, const std::string& how = "done");
 
  private:
   std::string what_;

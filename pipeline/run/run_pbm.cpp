@@ -64,7 +64,7 @@ int run_pbm_case(const Case& c, const RunOptions& opt) {
         }
         return stop_requested();
       });
-  progress.finish(r.stats.steps);
+  progress.finish(r.stats.steps, r.failed ? "failed" : r.stopped ? "stopped" : "done");
   // 4. outputs, each written under a temporary name and renamed when complete: the states
   //    at the output times reached, and after a failure or an interruption the last state
   std::filesystem::create_directories(opt.out_dir);
