@@ -220,6 +220,7 @@ std::vector<KeySpec> build() {
       q("pbm.solver.atol", "1/m3", "1e-10 x reference number", std::nullopt, 0, true, "Absolute tolerance on section numbers (reference: the largest initial or nucleated number)."),
       num("pbm.solver.linear_tolerance", KeyType::real, "0.05", 0.05, 1e-10, false, 0.5, false, "GMRES tolerance factor (CVodeSetEpsLin). Mass and number are kept to round-off whatever its value (every Newton correction is projected onto the invariants)."),
       str("pbm.solver.positivity", "rates", {"rates", "constraints"}, "rates: the rates see max(N, 0), so the exact solution stays >= 0 and the numerical one within the absolute tolerance of it (mass kept to round-off); constraints: CVODE's N >= 0 constraints, which zero small negatives and so create mass (measured 1e-9 to 2e-5 relative)."),
+      num("pbm.solver.max_outside_fraction", KeyType::real, "0.5", 0.5, 0, true, 1, false, "The run fails (exit 3, pbm.failed.h5) once more than this fraction of the solid mass has left the grid through its largest sections: its d50 would lie beyond the grid. 1: never."),
       num("pbm.solver.max_steps", KeyType::integer, "200000", 2e5, 10, false, 1e9, false, "Internal steps allowed between two outputs."),
       other("pbm.aggregation", KeyType::table, "Aggregation (omit: none)."),
       []{ KeySpec k = str("pbm.aggregation.kernel", "", pbm::kernel_names(), "constant: rate m3/s; sum: m3/(kg s) on total mass; product: m3/(kg2 s); eke: each compartment's beta0 (m2.5/s)."); k.required = true; return k; }(),

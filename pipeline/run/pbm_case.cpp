@@ -116,7 +116,7 @@ PbmSetup pbm_setup(const Case& c) {
   s.constraints = c.string("pbm.solver.positivity") == "constraints";
   // a run whose solid mass has mostly left the grid cannot report the vessel's d50 (it lies
   // beyond the largest section) and would spend its time on the leftovers: it fails there
-  s.max_outside_fraction = 0.5;
+  s.max_outside_fraction = c.real("pbm.solver.max_outside_fraction");
 
   std::vector<const toml::table*> tables;
   s.network = network_from_case(c, tables);
