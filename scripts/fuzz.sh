@@ -81,10 +81,10 @@ run_one() {
     local end=$((SECONDS + SECONDS_PER)) left
     : >"$work/log"
     while left=$((end - SECONDS)); [[ $left -gt 0 ]]; do
-      local t0=$SECONDS
-      "$BUILD/tests/fuzz/fuzz_$t" -max_total_time="$left" "${common[@]}" "$work/corpus" >>"$work/log" 2>&1 || true
-      if [[ $((SECONDS - t0)) -lt 10 && $left -gt 10 ]]; then
-        echo "fuzz.sh: $t stopped within 10 s of its start: an input of the corpus or regressions has a finding" | tee -a "$work/log"
+      "$BUILD/tests/fuzz/fuzz_$t" -max_total_time="$left" "${common[@]}" "$work/corpus" >"$work/run.log" 2>&1 || true
+      cat "$work/run.log" >>"$work/log"
+      if ! grep -q 'INITED' "$work/run.log"; then
+        echo "fuzz.sh: $t stopped while reading its corpus: an input of the corpus or regressions has a finding" | tee -a "$work/log"
         break
       fi
     done
