@@ -157,10 +157,12 @@ cfd::FlowField read_flow(const std::string& path, FlowReader& r) {
   for (const char* name : {"scene", "geometry", "material", "models"}) {
     if (!root.attrExists(name)) continue;
     r.where = std::string("the attribute ") + name;
-    H5::Attribute a = root.openAttribute(name);
-    if (a.getTypeClass() != H5T_STRING) r.fail(fmt::format("the attribute {} must be a string", name));
     std::string s;
-    a.read(a.getStrType(), s);
+    try {
+      s = h5::read_string_attribute(root, name);
+    } catch (const std::runtime_error& e) {
+      r.fail(fmt::format("the attribute {}", e.what()));
+    }
     if (std::string(name) == "scene") f.scene = s;
     else f.attributes[name] = s;
   }

@@ -1,6 +1,8 @@
 #include "pipeline/io/h5.hpp"
 
 #include <cstdlib>
+#include <cstring>
+#include <type_traits>
 #include <stdexcept>
 #include <string>
 
@@ -18,21 +20,52 @@ void write_text(H5::Group& g, const std::string& name, const std::string& value)
   d.write(value.empty() ? std::string(" ") : value, t);
 }
 
+namespace {
+// A variable-length string read through a char* (refusing NULL: never written), or a fixed
+// one of its declared size, from a DataSet or an Attribute.
+template <class Obj>
+void read_raw(const Obj& o, const H5::DataType& t, void* buf) {
+  if constexpr (std::is_same_v<Obj, H5::DataSet>) o.read(buf, t);
+  else o.read(t, buf);
+}
+
+template <class Obj>
+std::string read_one_string(const Obj& o, const std::string& name, const char* what) {
+  if (o.getTypeClass() != H5T_STRING) throw std::runtime_error(name + ": not a string " + what);
+  if (o.getSpace().getSimpleExtentNpoints() != 1) throw std::runtime_error(name + ": not a single string");
+  const H5::StrType t = o.getStrType();
+  std::string v;
+  if (t.isVariableStr()) {
+    char* p = nullptr;
+    read_raw(o, t, static_cast<void*>(&p));
+    if (!p) throw std::runtime_error(name + ": a string that was never written");
+    v = p;
+    H5free_memory(p);
+  } else {
+    std::vector<char> b(t.getSize() + 1, '\0');
+    read_raw(o, t, static_cast<void*>(b.data()));
+    v.assign(b.data(), std::strlen(b.data()));
+  }
+  return v;
+}
+}  // namespace
+
+std::string read_string_attribute(const H5::H5Object& o, const std::string& name) {
+  const H5::Attribute a = o.openAttribute(name);
+  return read_one_string(a, name, "attribute");
+}
+
 std::string read_text(const H5::Group& g, const std::string& name) {
   std::string v;
   if (g.nameExists(name)) {
+    if (g.childObjType(name) != H5O_TYPE_DATASET) throw std::runtime_error(name + ": not a dataset");
     const H5::DataSet d = g.openDataSet(name);
-    if (d.getTypeClass() != H5T_STRING) throw std::runtime_error(name + ": not a string dataset");
-    const H5::StrType t = d.getStrType();
-    if (d.getSpace().getSimpleExtentNpoints() != 1) throw std::runtime_error(name + ": not a single string");
-    if (!t.isVariableStr() && t.getSize() > d.getStorageSize() + (std::size_t{1} << 20))
-      throw std::runtime_error(name + ": declares a string of " + std::to_string(t.getSize()) + " bytes that the file does not store");
-    d.read(v, t);
+    if (d.getTypeClass() == H5T_STRING && !d.getStrType().isVariableStr() && d.getStrType().getSize() > d.getStorageSize() + (std::size_t{1} << 20))
+      throw std::runtime_error(name + ": declares a string of " + std::to_string(d.getStrType().getSize()) + " bytes that the file does not store");
+    v = read_one_string(d, name, "dataset");
   } else {
-    const H5::Attribute a = g.openAttribute(name);
-    a.read(a.getStrType(), v);
+    v = read_string_attribute(g, name);
   }
-  while (!v.empty() && v.back() == '\0') v.pop_back();
   return v == " " ? std::string() : v;
 }
 

@@ -19,6 +19,10 @@ void write_text(H5::Group& g, const std::string& name, const std::string& value)
 //! The text written by write_text; files of earlier versions kept it as an attribute of the
 //! same name, which is read too. Throws H5::Exception when neither exists.
 std::string read_text(const H5::Group& g, const std::string& name);
+//! One string attribute of `o`, read without trusting the file: std::runtime_error naming
+//! it when it is not a string, not a single element, or a variable-length string that was
+//! never written (H5Cpp's own read dereferences that NULL).
+std::string read_string_attribute(const H5::H5Object& o, const std::string& name);
 std::vector<double> read(const H5::Group& g, const std::string& name, std::vector<hsize_t>* dims = nullptr);
 std::vector<std::string> read_strings(const H5::Group& g, const std::string& name);
 

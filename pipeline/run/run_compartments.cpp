@@ -185,6 +185,10 @@ int run_compartments(const Case& c, const CompartmentsCommand& cmd_in, const Run
     r = cp::build_network(mesh, f, o);
   } catch (const std::invalid_argument& e) {
     throw InputError(fmt::format("{}: {}", cmd.snapshots.front(), e.what()));
+  } catch (const std::runtime_error& e) {
+    // e.g. the flow reconciliation cannot factorise the flow graph of a snapshot whose face
+    // fluxes are extreme (found by fuzzing): the snapshot's data, not a bug
+    throw InputError(fmt::format("{}: no compartments can be built from this flow field: {}", cmd.snapshots.front(), e.what()));
   }
   r.notes.insert(r.notes.end(), notes.begin(), notes.end());
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
