@@ -157,6 +157,12 @@ cfd::FlowField read_flow(const std::string& path, FlowReader& r) {
   for (const char* name : {"scene", "geometry", "material", "models"}) {
     if (!root.attrExists(name)) continue;
     r.where = std::string("the attribute ") + name;
+    {  // libhdf5 copies a variable-length string out of the global heap unchecked (a corrupt
+       // reference is read out of bounds); hsgsim writes fixed-length ones
+      const H5::Attribute a = root.openAttribute(name);
+      if (a.getTypeClass() == H5T_STRING && a.getStrType().isVariableStr())
+        r.fail(fmt::format("the attribute {} is a variable-length string; allowed: a fixed-length string (as hsgsim writes)", name));
+    }
     std::string s;
     try {
       s = h5::read_string_attribute(root, name);

@@ -3,7 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
 #include <new>
 #include <stdexcept>
 
@@ -53,7 +57,74 @@ std::vector<double> numbers(const std::string& path, const H5::Group& g, const s
   return v;
 }
 
-std::vector<std::string> names(const std::string& path, const H5::Group& g, std::size_t K, std::string& at) {
+// libhdf5 (1.10) copies a variable-length string out of the file's global heap without
+// checking the heap: a corrupt heap reference is read out of bounds (a segfault). So every
+// reference of /network/name is checked here first, against the heap collection it names, as
+// HDF5 decodes it: the dataset's raw elements (length, heap address, object index), the
+// collection's "GCOL" header and size, its objects, the object's size against the length.
+void check_heap_refs(const std::string& path, const H5::H5File& f, const H5::DataSet& d, std::size_t K, std::uintmax_t bytes,
+                     const std::function<void(const std::string&)>& fail) {
+  if (K == 0) return;
+  std::size_t sa = 8, ss = 8;
+  const H5::FileCreatPropList fc = f.getCreatePlist();
+  fc.getSizes(sa, ss);
+  const std::uint64_t base = fc.getUserblock();
+  if (sa > 8 || ss > 8 || sa == 0 || ss == 0) fail(fmt::format("the file's addresses of {} and sizes of {} bytes are not supported", sa, ss));
+  if (d.getCreatePlist().getLayout() != H5D_CONTIGUOUS) fail("must be stored contiguously (as hsgsim writes it) to be checked");
+  const haddr_t raw = d.getOffset();
+  const std::size_t elem = 4 + sa + 4;
+  if (raw == HADDR_UNDEF || base + raw > bytes || static_cast<double>(K) * static_cast<double>(elem) > static_cast<double>(bytes - base - raw))
+    fail("its data lie outside the file");
+  std::ifstream in(path, std::ios::binary);
+  auto read = [&](std::uint64_t at, std::size_t n) {
+    std::vector<unsigned char> b(n);
+    if (at > bytes || n > bytes - at) return std::vector<unsigned char>();
+    in.clear();
+    in.seekg(static_cast<std::streamoff>(at));
+    in.read(reinterpret_cast<char*>(b.data()), static_cast<std::streamsize>(n));
+    return static_cast<std::size_t>(in.gcount()) == n ? b : std::vector<unsigned char>();
+  };
+  auto le = [](const unsigned char* p, std::size_t n) {
+    std::uint64_t v = 0;
+    for (std::size_t i = 0; i < n; ++i) v |= static_cast<std::uint64_t>(p[i]) << (8 * i);
+    return v;
+  };
+  const auto elems = read(base + raw, K * elem);
+  if (elems.empty()) fail("its data lie outside the file");
+  std::map<std::uint64_t, std::map<std::uint64_t, std::uint64_t>> heaps;  // collection address -> object index -> size
+  for (std::size_t k = 0; k < K; ++k) {
+    const unsigned char* e = elems.data() + k * elem;
+    const std::uint64_t len = le(e, 4), addr = le(e + 4, sa), idx = le(e + 4 + sa, 4);
+    if (len == 0) continue;
+    auto it = heaps.find(addr);
+    if (it == heaps.end()) {
+      const std::size_t hdr = 8 + ss, objhdr = 8 + ss;
+      const auto h = read(base + addr, hdr);
+      if (h.empty() || std::memcmp(h.data(), "GCOL", 4) != 0 || h[4] != 1)
+        fail(fmt::format("name {} refers to a global heap at byte {} that is not one", k, addr));
+      const std::uint64_t size = le(h.data() + 8, ss);
+      if (size < hdr || size > bytes - base - addr) fail(fmt::format("name {}: the global heap at byte {} has size {}; the file ends before", k, addr, size));
+      const auto c = read(base + addr, static_cast<std::size_t>(size));
+      if (c.empty()) fail(fmt::format("name {}: the global heap at byte {} cannot be read", k, addr));
+      std::map<std::uint64_t, std::uint64_t> objs;
+      for (std::uint64_t p = hdr; p < size;) {
+        if (p + objhdr > size) break;  // free space at the end
+        const std::uint64_t id = le(c.data() + p, 2), osize = le(c.data() + p + 8, ss);
+        if (id == 0) break;  // the free-space object: the rest
+        if (osize > size - p - objhdr) fail(fmt::format("name {}: object {} of the global heap at byte {} runs past its end", k, id, addr));
+        objs[id] = osize;
+        p += objhdr + ((osize + 7) / 8) * 8;
+      }
+      it = heaps.emplace(addr, std::move(objs)).first;
+    }
+    const auto o = it->second.find(idx);
+    if (o == it->second.end()) fail(fmt::format("name {} refers to object {} of the global heap at byte {}, which it does not hold", k, idx, addr));
+    if (o->second != len) fail(fmt::format("name {} is {} bytes long but its heap object holds {}", k, len, o->second));
+  }
+}
+
+std::vector<std::string> names(const std::string& path, const H5::H5File& file, const H5::Group& g, std::size_t K, std::uintmax_t bytes,
+                               std::string& at) {
   at = "/network/name";
   auto fail = [&](const std::string& m) { throw InputError(fmt::format("{}: {} {}", path, at, m)); };
   if (g.childObjType("name") != H5O_TYPE_DATASET) fail("is not a dataset");
@@ -67,6 +138,7 @@ std::vector<std::string> names(const std::string& path, const H5::Group& g, std:
   std::vector<std::string> out;
   const H5::StrType file_type = d.getStrType();
   if (file_type.isVariableStr()) {
+    check_heap_refs(path, file, d, K, bytes, fail);
     const H5::StrType t(H5::PredType::C_S1, H5T_VARIABLE);
     std::vector<char*> p(K, nullptr);
     struct Free {  // HDF5 allocates each string with malloc
@@ -124,7 +196,7 @@ compartments::Network read_network_h5(const std::string& path) {
       for (std::size_t k = 0; k < K; ++k)
         if (std::isinf((*dst)[k])) throw InputError(fmt::format("{}: {} is {} at compartment {}; allowed: finite (or NaN: not given)", path, at, (*dst)[k], k));
     }
-    if (g.nameExists("name")) n.name = names(path, g, K, at);
+    if (g.nameExists("name")) n.name = names(path, f, g, K, bytes, at);
     else
       for (std::size_t k = 0; k < K; ++k) n.name.push_back(fmt::format("c{}", k));
   } catch (const H5::Exception& e) {

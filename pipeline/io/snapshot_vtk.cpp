@@ -598,6 +598,12 @@ class LegacyScan {
       if (!have_points_) fail("a POLYDATA needs POINTS", s_.size());
       nc_ = 0;
       for (const auto& c : pd_cells_) {
+        // vtkPolyData::GetCellType dereferences a null for a polygon of 2 points
+        const std::int64_t least = c.name == "VERTICES" ? 1 : c.name == "LINES" ? 2 : 3;
+        for (std::size_t i = 0; i + 1 < c.offsets.size(); ++i)
+          if (c.offsets[i + 1] - c.offsets[i] < least)
+            fail(fmt::format("{}: cell {} has {} points; it needs {} or more", c.name, nc_ + static_cast<std::int64_t>(i), c.offsets[i + 1] - c.offsets[i],
+                             least), c.at);
         check_ids(c, nc_);
         nc_ += static_cast<std::int64_t>(c.offsets.size()) - 1;
       }
@@ -867,8 +873,9 @@ void check_xml_counts(const std::string& path, const Xml& x) {
   struct Item {
     vtkXMLDataElement* e;
     std::int64_t np, nc, per;  // the piece's points and cells; the tuples of a DataArray here (-1: not known)
+    bool points;               // a child of <Points>
   };
-  std::vector<Item> stack{{x.root, 0, 0, -1}};
+  std::vector<Item> stack{{x.root, 0, 0, -1, false}};
   auto fail = [&](const std::string& m) { throw InputError(fmt::format("{}: {}", path, m)); };
   while (!stack.empty()) {
     Item it = stack.back();
@@ -909,6 +916,8 @@ void check_xml_counts(const std::string& path, const Xml& x) {
       int comps = 1;
       if (e->GetAttribute("NumberOfComponents") && (!e->GetScalarAttribute("NumberOfComponents", comps) || comps < 1 || comps > 1024))
         fail(fmt::format("<{}> NumberOfComponents=\"{}\"; allowed: 1 to 1024", tag, cut(e->GetAttribute("NumberOfComponents"))));
+      // VTK allocates no points for other counts and then reads into them (leaking on the way)
+      if (it.points && comps != 3) fail(fmt::format("<Points> <{}> has {} components; points have 3", tag, comps));
       std::int64_t tuples = it.per;
       count("NumberOfTuples", tuples);
       if (tuples > 0 && comps > x.limit / tuples)
@@ -919,7 +928,7 @@ void check_xml_counts(const std::string& path, const Xml& x) {
       extent("WholeExtent", np, nc);
     }
     const std::int64_t per = tag == "PointData" || tag == "Points" ? it.np : tag == "CellData" ? it.nc : tag == "FieldData" ? 0 : -1;
-    for (int i = e->GetNumberOfNestedElements() - 1; i >= 0; --i) stack.push_back({e->GetNestedElement(i), it.np, it.nc, per});
+    for (int i = e->GetNumberOfNestedElements() - 1; i >= 0; --i) stack.push_back({e->GetNestedElement(i), it.np, it.nc, per, tag == "Points"});
   }
 }
 

@@ -409,6 +409,11 @@ TEST(Snapshots, ShortCellArraysAndImpossibleCountsAreNamed) {
   h.cells_declared = 1000000000;
   h.size_declared = 1000000000;
   EXPECT_HAS(input_error(h.write("huge.vtk")), "huge.vtk:30: CELLS's number of cells is 1000000000, more than a file of");
+  // a polygon of 2 points: vtkPolyData::GetCellType dereferenced a null (found by fuzzing)
+  const std::string pd = (test_dir() / "edge.vtk").string();
+  std::ofstream(pd) << "# vtk DataFile Version 5.1\n\nASCII\nDATASET POLYDATA\nPOINTS 5 float\n0 0 0 1 0 0 1 1 0 0 1 0 2 5 0\n"
+                       "POLYGONS 3 7\nOFFSETS vtktypeint64\n0 5 7\nCONNECTIVITY vtktypeint64\n0 1 2 3 1 4 0\n";
+  EXPECT_HAS(input_error(pd), "edge.vtk:7: POLYGONS: cell 1 has 2 points; it needs 3 or more");
   // .vtu: the piece declares more cells than its offsets array holds
   vtkSmartPointer<vtkUnstructuredGrid> g = hexes(3, 2, 0.1).GetPointer();
   vtkNew<vtkXMLUnstructuredGridWriter> wu;
@@ -691,4 +696,56 @@ TEST(Snapshots, CompressedDataHeadersAreCheckedBeforeVtkReadsThem) {
              "many_blocks.vtu: <DataArray Name=\"offsets\">: its header declares 1073741824 compressed blocks; the file ends before their sizes");
   EXPECT_HAS(input_error(patched("huge_block.vtu", 1, 4000000000u, 0)),
              "huge_block.vtu: <DataArray Name=\"offsets\">: its header declares 1 blocks of 4000000000 bytes");
+  // points of 4 components: VTK allocated none and read into them
+  std::string four = text;
+  const auto p = four.find("Name=\"Points\" NumberOfComponents=\"3\"");
+  ASSERT_NE(p, std::string::npos);
+  four[p + std::string("Name=\"Points\" NumberOfComponents=\"").size()] = '4';
+  const std::string fp = (test_dir() / "points4.vtu").string();
+  std::ofstream(fp, std::ios::binary) << four;
+  EXPECT_HAS(input_error(fp), "points4.vtu: <Points> <DataArray> has 4 components; points have 3");
+}
+
+// libhdf5 copies a variable-length string out of the global heap unchecked: a corrupt heap
+// reference in /network/name segfaulted (found by mutating a network.h5). Checked first now;
+// flow.h5's attributes, which hsgsim writes fixed-length, must be fixed-length.
+TEST(Snapshots, NetworkNamesWithACorruptHeapAreNamed) {
+  const std::string net = (test_dir() / "named.h5").string();
+  {
+    H5::H5File file(net, H5F_ACC_TRUNC);
+    H5::Group g = file.createGroup("/network");
+    pipeline::h5::write(g, "volume", {1.0, 2.0}, {2});
+    pipeline::h5::write(g, "Q", {0, 1e-3, 2e-3, 0}, {2, 2});
+    pipeline::h5::write_strings(g, "name", {"bed", "spray zone"});
+  }
+  const compartments::Network n = pipeline::read_network_h5(net);
+  ASSERT_EQ(n.name.size(), 2u);
+  EXPECT_EQ(n.name[1], "spray zone");
+  EXPECT_EQ(n.flow(1, 0), 2e-3);
+  std::ifstream in(net, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto gcol = bytes.find("GCOL");
+  ASSERT_NE(gcol, std::string::npos);
+  bytes[gcol + 16] = 9;  // the first heap object's index: 1 -> 9
+  const std::string bad = (test_dir() / "bad_heap.h5").string();
+  std::ofstream(bad, std::ios::binary) << bytes;
+  try {
+    (void)pipeline::read_network_h5(bad);
+    ADD_FAILURE() << "a corrupt heap reference accepted";
+  } catch (const pipeline::InputError& e) {
+    EXPECT_HAS(e.what(), "bad_heap.h5: /network/name name ");  // the name stored as heap object 1
+    EXPECT_HAS(e.what(), fmt::format(" refers to object 1 of the global heap at byte {}, which it does not hold", gcol));
+  }
+  // a flow.h5 whose scene attribute is a variable-length string
+  const std::string flow = flow_h5("vlen_scene.h5");
+  {
+    H5::H5File file(flow, H5F_ACC_RDWR);
+    H5::Group root = file.openGroup("/");
+    root.removeAttr("scene");
+    const H5::StrType t(H5::PredType::C_S1, H5T_VARIABLE);
+    H5::Attribute a = root.createAttribute("scene", t, H5::DataSpace(H5S_SCALAR));
+    const char* v = "imported";
+    a.write(t, &v);
+  }
+  EXPECT_HAS(flow_error(flow), "vlen_scene.h5: the attribute scene is a variable-length string; allowed: a fixed-length string");
 }
