@@ -369,6 +369,11 @@ Checkpoint read_checkpoint_h5(const std::string& path) {
     }
   } catch (const H5::Exception& e) {
     throw InputError(fmt::format("{}: {}: cannot read it ({}): not an hsgsim checkpoint, or truncated", path, rd.where, e.getDetailMsg()));
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    // the h5 helpers name the dataset ("case: a string that was never written"); this names the file
+    throw InputError(fmt::format("{}: {}", path, e.what()));
   }
   return c;
 }

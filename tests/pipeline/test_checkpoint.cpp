@@ -294,6 +294,15 @@ TEST(Checkpoint, AStringAttributeNeverWrittenOrOfSeveralStringsIsAnError) {
     root.createAttribute("scene", H5::PredType::NATIVE_DOUBLE, H5::DataSpace(H5S_SCALAR)).write(H5::PredType::NATIVE_DOUBLE, &x);
   }
   expect_has(read_error(h), h + ": attribute scene: not a string attribute");
+  // the same for the /case dataset (read by h5::read_text): the message names the file too
+  const std::string k = written("case_null");
+  {
+    H5::H5File file(k, H5F_ACC_RDWR);
+    H5::Group root = file.openGroup("/");
+    root.unlink("case");
+    (void)root.createDataSet("case", vlen, H5::DataSpace(H5S_SCALAR));
+  }
+  expect_has(read_error(k), k + ": case: a string that was never written");
 }
 
 }  // namespace
