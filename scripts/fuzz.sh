@@ -66,7 +66,7 @@ run_one() {
   esac
   export TMPDIR ASAN_OPTIONS UBSAN_OPTIONS LSAN_OPTIONS
   TMPDIR=$(realpath "$work/tmp")
-  ASAN_OPTIONS=detect_leaks=1:symbolize=1
+  ASAN_OPTIONS=detect_leaks=1:symbolize=1:allocator_may_return_null=1  # a failed malloc returns NULL, as without ASan
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
   LSAN_OPTIONS=suppressions=$(realpath tests/fuzz/lsan.supp):print_suppressions=0
   local common=(-timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 -detect_leaks=1 -print_final_stats=1

@@ -13,7 +13,8 @@ add_library(hsgsim_fuzz_support STATIC fuzz_support.cpp h5_edit.cpp)
 target_compile_definitions(hsgsim_fuzz_support PRIVATE HSGSIM_FUZZ_H5_BASE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/h5_base")
 target_link_libraries(hsgsim_fuzz_support PUBLIC hsgsim_pipeline PRIVATE hsgsim_warnings)
 
-# a sanitizer build gets more time per input than the campaigns' 10 s
+# a sanitizer build gets more time per input than the campaigns' 10 s. Under ASan a malloc that
+# cannot be served returns NULL, as it does without sanitizers (libhdf5 copes with that).
 set(replay_limit 10)
 if(CMAKE_CXX_FLAGS MATCHES "sanitize=address")
   set(replay_limit 60)
@@ -41,6 +42,6 @@ foreach(t IN LISTS HSGSIM_FUZZ_TARGETS)
     add_test(NAME fuzz.${t} COMMAND fuzz_replay_${t} --max-seconds=${replay_limit} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t}
              --if-exists=${CMAKE_CURRENT_SOURCE_DIR}/regressions/${t})
     set_tests_properties(fuzz.${t} PROPERTIES LABELS "unit;fuzz" TIMEOUT 900
-                         ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+                         ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0;ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1")
   endif()
 endforeach()

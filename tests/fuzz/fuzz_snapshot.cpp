@@ -10,9 +10,8 @@
 //!   flow_h5   the file itself, or, for an input that starts with 'S', a file built from a
 //!             valid flow.h5 by the edits the rest of the input describes (h5_edit.hpp).
 //! Acceptable, as run_compartments maps them to an InputError naming the file (exit 2): from
-//! the reader and prepare_fields std::runtime_error (InputError among them) or
-//! std::invalid_argument, from build_network std::invalid_argument. Anything else, a crash or
-//! a sanitizer report is a finding.
+//! the reader, prepare_fields and build_network std::runtime_error (InputError among them) or
+//! std::invalid_argument. Anything else, a crash or a sanitizer report is a finding.
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>
@@ -94,6 +93,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   } catch (const std::invalid_argument& e) {
     fz::outcome(kTarget.c_str(), std::string("read, network rejected: ") + e.what());
     // run_compartments: an InputError naming the first snapshot
+  } catch (const std::runtime_error& e) {
+    fz::outcome(kTarget.c_str(), std::string("read, no network: ") + e.what());
+    // run_compartments (since 5ee9905): "no compartments can be built from this flow field", exit 2
   } catch (...) {
     fz::finding(kTarget.c_str(), "build_network: " + fz::current_exception());
   }
