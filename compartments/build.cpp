@@ -38,7 +38,7 @@ BuildResult build_network(const cfd::FlowField& mesh, const CellFields& fin, con
   net.volume.assign(static_cast<std::size_t>(K), 0.0);
   net.alpha_s = net.beta0 = net.theta = net.volume;
   r.report.assign(static_cast<std::size_t>(K), {});
-  std::vector<double> S(static_cast<std::size_t>(K), 0.0), s1(S), s2(S), th_w(S), th_known(S);
+  std::vector<double> S(static_cast<std::size_t>(K), 0.0), s1(S), s2(S), th_w(S), th_known(S), rate(S);
   for (int i = 0; i < n; ++i) {
     const auto k = static_cast<std::size_t>(comp[static_cast<std::size_t>(i)]);
     const auto ui = static_cast<std::size_t>(i);
@@ -47,6 +47,7 @@ BuildResult build_network(const cfd::FlowField& mesh, const CellFields& fin, con
     net.alpha_s[k] += f.alpha[ui] * V;
     S[k] += w;
     net.beta0[k] += w * f.beta0[ui];
+    rate[k] += f.beta0[ui] * f.alpha[ui] * f.alpha[ui] * V;
     if (std::isfinite(f.theta[ui])) {
       net.theta[k] += w * f.theta[ui];
       th_w[k] += w;
@@ -59,6 +60,7 @@ BuildResult build_network(const cfd::FlowField& mesh, const CellFields& fin, con
   for (std::size_t k = 0; k < static_cast<std::size_t>(K); ++k) {
     net.alpha_s[k] /= net.volume[k];
     net.beta0[k] = S[k] > 0 ? net.beta0[k] / S[k] : 0.0;
+    net.beta0_rate.push_back(S[k] > 0 ? rate[k] / (net.alpha_s[k] * net.alpha_s[k] * net.volume[k]) : 0.0);
     // solids-weighted; a compartment without solids has none (0); NaN only where the
     // snapshot has no Theta (the Network contract's "unknown")
     net.theta[k] = th_w[k] > 0 ? net.theta[k] / th_w[k] : th_known[k] > 0 ? 0.0 : std::numeric_limits<double>::quiet_NaN();

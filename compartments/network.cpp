@@ -46,6 +46,7 @@ void Network::validate() const {
   check_len(alpha_s, "alpha_s");
   check_len(beta0, "beta0");
   check_len(theta, "theta");
+  check_len(beta0_rate, "beta0_rate");
   if (!name.empty() && name.size() != K)
     throw std::invalid_argument(fmt::format("network: name has {} entries, expected K = {}", name.size(), K));
   for (std::size_t k = 0; k < K; ++k) {

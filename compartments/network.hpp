@@ -18,6 +18,13 @@ struct Network {
   std::vector<double> alpha_s;     //!< solids volume fraction [-], NaN where unknown
   std::vector<double> beta0;       //!< aggregation-rate prefactor [m^2.5/s], NaN where unknown
   std::vector<double> theta;       //!< granular temperature [m^2/s^2], NaN where unknown
+  //! Rate-equivalent beta0 [m^2.5/s]: sum_i beta0_i alpha_i^2 V_i / (alpha_s^2 V) over the
+  //! compartment's cells. With the granules spread in proportion to the solids (N_i ~ alpha_i,
+  //! as they follow the flow), a well-mixed compartment of this beta0 aggregates exactly as fast
+  //! as its cells together (the EKE rate per volume is beta0 N^2); the solids-weighted beta0
+  //! underestimates it by <alpha^2>/<alpha>^2 where dense and dilute cells share a compartment.
+  //! Empty or NaN: unknown.
+  std::vector<double> beta0_rate;
   std::vector<double> Q;           //!< K*K row-major, Q[k*K+l] = flow k->l [m^3/s]
   std::vector<int> cell_compartment; //!< optional: CFD cell -> compartment id
 

@@ -140,7 +140,7 @@ double reference_number(const PbmSpec& s, const std::vector<double>& y0, const M
     ref = std::max(ref, n);
   }
   for (const auto& nu : s.nucleation) {
-    const double dur = std::min(nu.end, s.t_end) - nu.start;
+    const double dur = std::min(nu.end, s.t_end) - std::max(nu.start, s.t_start);
     if (dur > 0.0) ref = std::max(ref, nu.rate * dur);
   }
   return ref > 0.0 ? ref : 1.0;
@@ -160,7 +160,7 @@ ReferenceMass reference_mass(const PbmSpec& s, const std::vector<double>& y0, co
     ref.liquid = std::max(ref.liquid, yl);
   }
   for (const auto& nu : s.nucleation) {
-    const double dur = std::min(nu.end, s.t_end) - nu.start;
+    const double dur = std::min(nu.end, s.t_end) - std::max(nu.start, s.t_start);
     if (dur > 0.0) {
       ref.solid = std::max(ref.solid, nu.rate * dur * nu.solid_mass);
       ref.liquid = std::max(ref.liquid, nu.rate * dur * nu.liquid_mass);
@@ -218,14 +218,20 @@ IntegratorOptions integrator_options(const PbmSpec& s, const Model& m, const std
   return opt;
 }
 
-PbmResult integrate(const PbmSpec& s, Model& model, const Observer& observe, const StopRequest& stop) {
-  if (!(s.t_end > 0.0) || !std::isfinite(s.t_end))
-    throw std::invalid_argument(fmt::format("end time = {} s; allowed: finite and > 0", s.t_end));
+PbmResult integrate(const PbmSpec& s, Model& model, const Observer& observe, const StopRequest& stop, const StateWatch& watch) {
+  if (!(s.t_start >= 0.0) || !std::isfinite(s.t_start))
+    throw std::invalid_argument(fmt::format("start time = {} s; allowed: finite and >= 0", s.t_start));
+  if (!(s.t_end > s.t_start) || !std::isfinite(s.t_end))
+    throw std::invalid_argument(fmt::format("end time = {} s; allowed: finite and > the start time {} s", s.t_end, s.t_start));
   if (s.outputs < 2) throw std::invalid_argument(fmt::format("outputs = {}; allowed: >= 2 (0 and the end time)", s.outputs));
   PbmResult r;
   const Grid& g = model.grid();
   const Layout& L = model.layout();
-  std::vector<double> y0 = initial_state(s, model);
+  std::vector<double> y0 = s.y0.empty() ? initial_state(s, model) : s.y0;
+  if (y0.size() != L.size())
+    throw std::invalid_argument(fmt::format("the given start state has {} components; the model has {}", y0.size(), L.size()));
+  for (double v : y0)
+    if (!std::isfinite(v)) throw std::invalid_argument("the given start state is not finite");
   r.atol = absolute_tolerance(s, y0, model);
   IntegratorOptions opt = integrator_options(s, model, y0);
   r.tolerances = opt.atol;
@@ -253,12 +259,12 @@ PbmResult integrate(const PbmSpec& s, Model& model, const Observer& observe, con
     }
     return stop && stop(t);
   };
-  r.time.push_back(0.0);
+  r.time.push_back(s.t_start);
   r.state.push_back(y0);
-  if (observe && !observe(0.0, r.stats)) return r;
-  CvodeIntegrator cv(model, 0.0, y0, opt);
+  if (observe && !observe(s.t_start, r.stats)) return r;
+  CvodeIntegrator cv(model, s.t_start, y0, opt);
   for (int o = 1; o < s.outputs; ++o) {
-    const double t = s.t_end * o / (s.outputs - 1);
+    const double t = o == s.outputs - 1 ? s.t_end : s.t_start + (s.t_end - s.t_start) * o / (s.outputs - 1);
     bool reached = false;
     try {
       reached = cv.advance(t);
@@ -286,6 +292,7 @@ PbmResult integrate(const PbmSpec& s, Model& model, const Observer& observe, con
     r.time.push_back(t);
     r.state.emplace_back(cv.state().begin(), cv.state().end());
     if (observe && !observe(t, r.stats)) break;
+    if (watch && !watch(t, r.state.back())) break;
   }
   return r;
 }

@@ -8,6 +8,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <span>
 #include <vector>
 
 #include "compartments/network.hpp"
@@ -51,8 +52,12 @@ struct PbmSpec {
   std::vector<GrowthSpec> growth;           //!< layering and rewetting terms
   std::vector<NucleationSpec> nucleation;
   compartments::Network network = compartments::Network::single();
+  double t_start = 0.0;                     //!< [s] the integration starts here (a later stage of a process)
   double t_end = 0.0;                       //!< [s]
-  int outputs = 2;                          //!< evenly spaced output times incl. 0 and t_end
+  int outputs = 2;                          //!< evenly spaced output times incl. t_start and t_end
+  //! The state at t_start (Layout of make_model's model); empty: initial_state(). A process
+  //! continues its population from one stage (and network) to the next this way.
+  std::vector<double> y0;
   double rtol = 1e-6;
   //! GMRES tolerance factor (CVODE's default). Mass and number do not depend on it: the
   //! integrator projects every Newton correction onto the model's invariants.
@@ -126,8 +131,13 @@ using Observer = std::function<bool(double, const IntegratorStats&)>;
 //! integration there (PbmResult::stopped, the state in last_good).
 using StopRequest = std::function<bool(double)>;
 
+//! Called after each output time after t_start with (time, state there); false ends the
+//! integration at that output (a process re-solves its flow when the granules have moved).
+using StateWatch = std::function<bool(double, std::span<const double>)>;
+
 //! Integrates the problem; a numerical failure is reported in the result (failed), never
 //! thrown, so the caller can write what was reached; so is a stop request (stopped).
-[[nodiscard]] PbmResult integrate(const PbmSpec& s, Model& model, const Observer& observe = {}, const StopRequest& stop = {});
+[[nodiscard]] PbmResult integrate(const PbmSpec& s, Model& model, const Observer& observe = {}, const StopRequest& stop = {},
+                                  const StateWatch& watch = {});
 
 }  // namespace hsgsim::pbm

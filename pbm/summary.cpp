@@ -95,6 +95,7 @@ double mass_percentile(const std::vector<SizeBin>& bins, double p) {
 VesselSummary summarise(const Grid& g, const Layout& L, const std::vector<double>& volume, const KernelParams& material,
                         const double* y) {
   VesselSummary s;
+  double d2 = 0.0, d3 = 0.0;  // sum n d^2, sum n d^3
   std::vector<SizeBin> dm;
   dm.reserve(static_cast<std::size_t>(g.cells()));
   for (int c = 0; c < g.cells(); ++c) {
@@ -104,6 +105,9 @@ VesselSummary summarise(const Grid& g, const Layout& L, const std::vector<double
     s.solid_mass += n * g.xs(c);
     s.liquid_mass += n * g.yl(c);
     if (n > 0.0) {
+      const double d = granule_diameter(g.xs(c), g.yl(c), material);
+      d2 += n * d * d;
+      d3 += n * d * d * d;
       const int i = c / g.nl(), j = c % g.nl();
       const Bin bx = pivot_bin(g.solid(), i), by = pivot_bin(g.liquid(), j);
       dm.push_back({granule_diameter(bx.lo, by.lo, material), granule_diameter(bx.hi, by.hi, material), n * (g.xs(c) + g.yl(c))});
@@ -115,6 +119,14 @@ VesselSummary summarise(const Grid& g, const Layout& L, const std::vector<double
     s.outside_solid += v * y[L.out(k, kOutSolid)];
     s.outside_liquid += v * y[L.out(k, kOutLiquid)];
   }
+  if (s.outside_number > 0.0) {
+    const double d = granule_diameter(s.outside_solid / s.outside_number, s.outside_liquid / s.outside_number, material);
+    d2 += s.outside_number * d * d;
+    d3 += s.outside_number * d * d * d;
+  }
+  s.d32 = d2 > 0.0 ? d3 / d2 : std::numeric_limits<double>::quiet_NaN();
+  s.envelope_volume = ((s.solid_mass + s.outside_solid) / material.solid_density + (s.liquid_mass + s.outside_liquid) / material.liquid_density) /
+                      (1.0 - material.porosity);
   if (dm.empty()) {
     s.d10 = s.d50 = s.d90 = std::numeric_limits<double>::quiet_NaN();
   } else {

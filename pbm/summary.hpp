@@ -41,6 +41,13 @@ struct VesselSummary {
   double solid_mass = 0, liquid_mass = 0; //!< in the grid [kg]
   double outside_number = 0;              //!< granules that left the grid [-]
   double outside_solid = 0, outside_liquid = 0;  //!< mass that left the grid [kg]
+  //! Sauter mean diameter sum(n d^3) / sum(n d^2) [m] on the pivots (the granules beyond the
+  //! grid as one class at their mean masses); NaN without granules. The momentum-relevant
+  //! mean: drag and collision rates per unit solids volume scale with the surface per volume.
+  double d32 = 0;
+  //! Envelope volume of all granules (grid and outside), (m_s / rho_s + m_l / rho_l) / (1 -
+  //! porosity) summed [m^3]: the solids volume a flow of these granules has.
+  double envelope_volume = 0;
 };
 
 [[nodiscard]] VesselSummary summarise(const Grid& g, const Layout& L, const std::vector<double>& volume,

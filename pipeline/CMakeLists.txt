@@ -6,8 +6,8 @@ configure_file(default_case.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/pipelin
 add_library(hsgsim_pipeline
   case/units.cpp case/schema.cpp case/case.cpp
   io/h5.cpp io/network_h5.cpp io/pbm_output.cpp io/flow_output.cpp io/snapshot_vtk.cpp io/checkpoint_h5.cpp
-  run/pbm_case.cpp run/run_pbm.cpp run/cfd_case.cpp run/run_cfd.cpp run/run_compartments.cpp run/run_transient.cpp run/stop.cpp run/output_dir.cpp run/check.cpp run/beta0_keys.cpp run/batch.cpp run/sweep.cpp run/study.cpp
-  report/progress.cpp report/plots.cpp)
+  run/pbm_case.cpp run/run_pbm.cpp run/cfd_case.cpp run/run_cfd.cpp run/run_compartments.cpp run/run_transient.cpp run/stop.cpp run/output_dir.cpp run/check.cpp run/beta0_keys.cpp run/batch.cpp run/sweep.cpp run/study.cpp run/process.cpp
+  report/progress.cpp report/plots.cpp report/report_html.cpp)
 target_include_directories(hsgsim_pipeline PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_definitions(hsgsim_pipeline PRIVATE HSGSIM_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 target_link_libraries(hsgsim_pipeline

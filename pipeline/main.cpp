@@ -23,6 +23,7 @@
 #include "pipeline/run/cfd_case.hpp"
 #include "pipeline/run/check.hpp"
 #include "pipeline/run/output_dir.hpp"
+#include "pipeline/run/process.hpp"
 #include "pipeline/run/run_cfd.hpp"
 #include "pipeline/run/run_compartments.hpp"
 #include "pipeline/run/run_pbm.hpp"
@@ -101,7 +102,7 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "Run the whole chain on a case (no CASE: the built-in default case)");
   run->add_option("CASE", case_file, "Case file (TOML)")->check(CLI::ExistingFile);
   run->add_option("--out", out_dir, "Output directory")->required();
-  run->add_option("--restart", opt.restart_dir, "Continue the flow of a transient scene from DIR/checkpoint.h5")->check(CLI::ExistingDirectory);
+  run->add_option("--restart", opt.restart_dir, "Continue a process from DIR/process_checkpoint.h5, or the flow of a transient scene from DIR/checkpoint.h5")->check(CLI::ExistingDirectory);
   auto* check = app.add_subcommand("check", "Validate a case file and exit");
   check->add_option("CASE", case_file, "Case file (TOML)")->required()->check(CLI::ExistingFile);
   auto* schema_cmd = app.add_subcommand("schema", "Print every case key (type, unit, default, range, doc) as markdown");
@@ -233,6 +234,8 @@ int main(int argc, char** argv) {
         rc = run_cfd_case(c, opt);
       } else if (pbm->parsed()) {
         rc = run_pbm_case(c, opt);
+      } else if (c.has("process")) {
+        rc = run_process(c, opt);  // a granulation over its stages (run/process.hpp)
       } else if (!has_cfd) {
         rc = run_pbm_case(c, opt);
       } else {

@@ -236,9 +236,18 @@ void Case::validate_leaf(const toml::node& n, const KeySpec& k, const std::strin
       }
       return;
     }
+    case KeyType::real_list: {
+      const auto* a = n.as_array();
+      if (!a || a->empty()) throw error_at(&n, label, fmt::format("expected a list of numbers [x1, x2, ...]; allowed: each {}", range_text(k)));
+      for (const auto& e : *a) {
+        if (!e.is_number()) throw error_at(&e, label, fmt::format("expected a number; allowed: {}", range_text(k)));
+        check_range(e, k, label, *e.value<double>());
+      }
+      return;
+    }
     case KeyType::string_list: {
       const auto* a = n.as_array();
-      if (!a || !a->is_homogeneous(toml::node_type::string)) throw error_at(&n, label, "expected a list of names, [\"a\", \"b\"]");
+      if (!a || (!a->empty() && !a->is_homogeneous(toml::node_type::string))) throw error_at(&n, label, "expected a list of names, [\"a\", \"b\"]");
       return;
     }
     case KeyType::flow_list: {

@@ -63,6 +63,30 @@ KeySpec required(KeySpec k) {
   return k;
 }
 
+// A granulation over its stages (pipeline/run/process.hpp, docs/process.md).
+void add_process_keys(std::vector<KeySpec>& s) {
+  auto add = [&](KeySpec k) { s.push_back(std::move(k)); };
+  add(other("process", KeyType::table, "A granulation over its stages (hsgsim run): each stage's flow solved for the granules as they are, its compartments, and the population balance carried across (docs/process.md). Needs [cfd] scene disc_impeller, [compartments] and [pbm]."));
+  add(other("process.stages", KeyType::table_array, "[[process.stages]]: the stages in order (at least one)."));
+  add(required(other("process.stages.name", KeyType::string, "Stage name (timeline.csv, flows/<k>-<name>/): letters, digits, '-' and '_'.")));
+  add(required(qr("process.stages.duration", "s", "", std::nullopt, 0, true, 1e7, "Duration of the stage.")));
+  add(qr("process.stages.speed", "1/s", "cfd.disc_impeller.speed", std::nullopt, 0, false, 1e4, "Impeller speed during the stage (e.g. \"800 rpm\")."));
+  add(qr("process.stages.liquid_rate", "kg/s", "0 kg/s", 0.0, 0, false, 1e3, "Binder liquid added per second during the stage."));
+  add(str("process.stages.liquid_as", "rewetting", {"rewetting", "nuclei"}, "rewetting: the liquid wets the granules in proportion to their solid mass; nuclei: it forms nuclei of nucleus_solid_mass + nucleus_liquid_mass."));
+  add(str("process.stages.liquid_to", "all", {"all", "highest-beta0", "lowest-beta0"}, "The compartments that receive the liquid: all, or the one of the highest (lowest) beta0."));
+  add(qr("process.stages.nucleus_solid_mass", "kg", "", std::nullopt, 0, true, 1, "liquid_as = nuclei: solid mass of a nucleus (powder taken up; the bed gains it)."));
+  add(qr("process.stages.nucleus_liquid_mass", "kg", "", std::nullopt, 0, true, 1, "liquid_as = nuclei: liquid mass of a nucleus."));
+  add(other("process.stages.mechanisms", KeyType::string_list, "Mechanisms of the case that run in the stage, of aggregation, layering (omit: all the case configures; [] for none, e.g. dry mixing)."));
+  add(num("process.flow_tolerance", KeyType::real, "0.1", 0.1, 0, true, 10, false, "Within a stage the flow is solved again when one of its inputs (granule diameter, envelope density, restitution, specularity) has moved by more than this fraction since the last flow."));
+  add(qr("process.output_interval", "s", "5 s", 5.0, 1e-6, false, 1e7, "Time between the rows of timeline.csv (and the population's outputs)."));
+  add(str("process.flow_diameter", "sauter", {"sauter", "d50"}, "The granules' mean diameter that the flow takes as its particle diameter: sauter (d32, the momentum-relevant mean: drag and collision rates per solids volume scale with the surface per volume) or d50 (mass median)."));
+  add(str("process.warm_start", "yes", {"yes", "no"}, "yes: each flow after the first starts from the last flow's state (same mesh); no: from rest."));
+  add(other("process.wetting", KeyType::table, "Flow properties as functions of the granules' liquid/solid mass ratio, linear between the rows and constant beyond the ends (omit a column: the case's value throughout)."));
+  add(other("process.wetting.liquid_solid_ratio", KeyType::quantity_list, "Liquid/solid mass ratios of the rows (ascending, >= 0)."));
+  add(num("process.wetting.restitution", KeyType::real_list, "material.restitution", std::nullopt, 0, true, 1, true, "Particle-particle restitution e at each row (wet granules dissipate more: e_wet = e_dry (1 - St*/St), Ennis et al. 1991)."));
+  add(num("process.wetting.specularity", KeyType::real_list, "cfd.walls.specularity", std::nullopt, 0, true, 1, false, "Johnson-Jackson specularity at each row (wet granules adhere to the walls: paper I traces the dry-to-wet torque rise to it)."));
+}
+
 // The granular-flow keys: material properties of the flow, the scene, the model families
 // (choices from the cfd registries) and the scene parameters.
 void add_cfd_keys(std::vector<KeySpec>& s) {
@@ -291,6 +315,7 @@ std::vector<KeySpec> build() {
   s.push_back(q("pbm.nucleation.start", "s", "0 s", 0.0, 0, false, "Liquid addition starts."));
   s.push_back(q("pbm.nucleation.end", "s", "end of run", std::nullopt, 0, false, "Liquid addition ends."));
   s.push_back(other("pbm.nucleation.compartments", KeyType::string_list, "Names of the compartments with nucleation (omit: all)."));
+  add_process_keys(s);
   add_cfd_keys(s);
   return s;
 }
@@ -347,13 +372,14 @@ std::string range_text(const KeySpec& k) {
 
 std::string schema_markdown() {
   static const char* tn[] = {"quantity", "number", "integer", "string", "boolean", "table", "array of tables",
-                             "flow list", "row list", "string list", "quantity list"};
+                             "flow list", "row list", "string list", "quantity list", "number list"};
   std::string out = "# hsgsim case-file keys\n\nQuantities are SI numbers or strings with a unit of the same dimension "
                     "(\"1.3 mm\", \"2 min\", \"1e-5 m3/s\").\n\n| key | type | unit | default | allowed | description |\n|---|---|---|---|---|---|\n";
   for (const auto& k : schema()) {
     std::string allowed;
     if (!k.choices.empty()) allowed = fmt::format("{}", fmt::join(k.choices, " \\| "));
-    else if (k.type == KeyType::quantity || k.type == KeyType::real || k.type == KeyType::integer) allowed = range_text(k);
+    else if (k.type == KeyType::quantity || k.type == KeyType::real || k.type == KeyType::integer || k.type == KeyType::real_list)
+      allowed = range_text(k);
     std::string dflt = k.required ? "required" : k.default_text;
     out += fmt::format("| `{}` | {} | {} | {} | {} | {} |\n", k.path, tn[static_cast<int>(k.type)], k.unit, dflt, allowed, k.doc);
   }

@@ -22,6 +22,7 @@ enum class KeyType {
   row_list,      //!< [[solid_mass, liquid_mass, number], ...] initial table
   string_list,   //!< ["a", "b"]
   quantity_list, //!< ascending [q1, q2, ...], numbers or unit strings of the key's unit
+  real_list,     //!< [x1, x2, ...] dimensionless numbers, each within the key's range
 };
 
 struct KeySpec {

@@ -187,7 +187,7 @@ compartments::Network read_network_h5(const std::string& path) {
     if (static_cast<double>(K) * static_cast<double>(K) > limit)
       throw InputError(fmt::format("{}: /network/volume: {} compartments need a {} x {} Q, more than a file of this size can hold", path, K, K, K));
     n.Q = numbers(path, g, "Q", K, K, limit, at);
-    for (auto [name, dst] : {std::pair{"beta0", &n.beta0}, std::pair{"alpha_s", &n.alpha_s}, std::pair{"theta", &n.theta}}) {
+    for (auto [name, dst] : {std::pair{"beta0", &n.beta0}, std::pair{"alpha_s", &n.alpha_s}, std::pair{"theta", &n.theta}, std::pair{"beta0_rate", &n.beta0_rate}}) {
       if (!g.nameExists(name)) {
         dst->assign(K, std::nan(""));  // not given
         continue;

@@ -4,6 +4,7 @@
 
 #include "pipeline/run/beta0_keys.hpp"
 #include "pipeline/run/cfd_case.hpp"
+#include "pipeline/run/process.hpp"
 #include "pipeline/run/run_pbm.hpp"
 
 namespace hsgsim::pipeline {
@@ -12,6 +13,7 @@ bool is_chain(const Case& c) { return c.has("cfd") && c.has("compartments") && c
 
 void check_case(const Case& c, const std::vector<std::string>& sets, bool want_cfd, bool want_pbm) {
   const bool has_cfd = c.has("cfd"), has_pbm = c.has("pbm");
+  if (c.has("process")) (void)process_setup(c);  // first: it names what a process replaces
   // beta0's one owner: a setting given in [beta0] and as a module key is refused before any work
   if (c.has("compartments")) (void)beta0_keys(c, "compartments.efficiency", "compartments.mean_mass");
   if (has_pbm) (void)beta0_keys(c, "pbm.aggregation.efficiency", "pbm.aggregation.mean_mass");

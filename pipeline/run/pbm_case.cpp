@@ -70,6 +70,16 @@ std::vector<double> factors(const Case& c, const std::string& path, const compar
 }
 }  // namespace
 
+std::string to_carrier_flows(compartments::Network& n) {
+  const int K = n.size();
+  bool known = n.alpha_s.size() == static_cast<std::size_t>(K);
+  for (double a : n.alpha_s) known = known && std::isfinite(a) && a > 0.0;
+  if (!known) return "network Q taken as the carrier flow (alpha_s unknown)";
+  for (int k = 0; k < K; ++k)
+    for (int l = 0; l < K; ++l) n.Q[static_cast<std::size_t>(k * K + l)] /= n.alpha_s[static_cast<std::size_t>(k)];
+  return "network Q (solids flux) divided by the source compartment's alpha_s: the carrier flow of granules per m3";
+}
+
 PbmSetup pbm_setup(const Case& c) {
   PbmSetup out;
   pbm::PbmSpec& s = out.spec;
@@ -108,7 +118,8 @@ PbmSetup pbm_setup(const Case& c) {
   if (s.liquid.sections == 0 && s.initial.liquid_mass > 0.0)
     throw c.error("pbm.initial.liquid_mass", "the case has no [pbm.grid] liquid_mass, so granules carry no liquid; add the liquid grid or set 0");
 
-  s.t_end = c.quantity("pbm.time.end");
+  // a process (run/process.hpp) sets the times from its stages and has no pbm.time.end
+  s.t_end = c.has("pbm.time.end") ? c.quantity("pbm.time.end") : 0.0;
   s.outputs = static_cast<int>(c.integer("pbm.time.outputs"));
   s.rtol = c.real("pbm.solver.rtol");
   s.atol = c.quantity_opt("pbm.solver.atol");
@@ -126,15 +137,7 @@ PbmSetup pbm_setup(const Case& c) {
   // balance carries granules per m3 of compartment, so a solids flux Q_kl moves Q_kl / alpha_k
   // m3 of compartment k: the carrier flow. (Flows in the case file are carrier flows.)
   if (c.has("pbm.exchange.network")) {
-    bool known = true;
-    for (double a : s.network.alpha_s) known = known && std::isfinite(a) && a > 0.0;
-    if (known) {
-      for (int k = 0; k < K; ++k)
-        for (int l = 0; l < K; ++l) s.network.Q[static_cast<std::size_t>(k * K + l)] /= s.network.alpha_s[static_cast<std::size_t>(k)];
-      out.exchange_convention = "network.h5 Q (solids flux) divided by the source compartment's alpha_s: the carrier flow of granules per m3";
-    } else {
-      out.exchange_convention = "network.h5 Q taken as the carrier flow (alpha_s unknown in the file)";
-    }
+    out.exchange_convention = to_carrier_flows(s.network);
   } else {
     out.exchange_convention = "pbm.exchange.flows: carrier flows (m3 of compartment per s)";
   }

@@ -14,6 +14,12 @@ struct PbmSetup {
   std::string exchange_convention;  //!< what the exchange flows are (output attribute)
 };
 
+//! pbm.time.end absent (a process): t_end = 0, set by the caller.
 [[nodiscard]] PbmSetup pbm_setup(const Case& c);
+
+//! A network of the compartments (network.h5, or in memory) as the population balance takes
+//! it: Q, the solids volumetric flux (the contract), divided by the source compartment's
+//! alpha_s, the carrier flow of granules per m3. Returns the convention (an output attribute).
+std::string to_carrier_flows(compartments::Network& n);
 
 }  // namespace hsgsim::pipeline

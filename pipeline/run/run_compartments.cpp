@@ -67,6 +67,7 @@ void write_network_h5(const std::string& path, const cp::BuildResult& r, const c
   h5::write(g, "alpha_s", n.alpha_s, {K}, "1");
   h5::write(g, "beta0", n.beta0, {K}, "m2.5/s");
   h5::write(g, "theta", n.theta, {K}, "m2/s2");
+  if (!n.beta0_rate.empty()) h5::write(g, "beta0_rate", n.beta0_rate, {K}, "m2.5/s");
   h5::write(g, "Q", n.Q, {K, K}, "m3/s");
   h5::write_ints(g, "cell_compartment", n.cell_compartment);
   std::vector<double> centre;
@@ -138,7 +139,7 @@ int run_compartments(const Case& c, const CompartmentsCommand& cmd_in, const Run
     const std::string key = std::string("compartments.fields.") + t;
     if (c.has(key) && !cmd.rename.count(t)) cmd.rename[t] = c.string(key);
   }
-  if (cmd.snapshots.empty()) throw InputError("hsgsim compartments: give at least one snapshot (flow.h5, .vtu, .vtr, .vtm, .vtk)");
+  if (cmd.snapshots.empty() && !cmd.flow) throw InputError("hsgsim compartments: give at least one snapshot (flow.h5, .vtu, .vtr, .vtm, .vtk)");
   const auto t0 = std::chrono::steady_clock::now();
   cp::BuildOptions o = options(c, cmd);
   cp::Derivation d;
@@ -154,6 +155,15 @@ int run_compartments(const Case& c, const CompartmentsCommand& cmd_in, const Run
   cfd::FlowField mesh;
   std::vector<std::string> notes;
   bool one_d = false;
+  if (cmd.flow) {
+    try {
+      fields.push_back(cp::prepare_fields(*cmd.flow, d));
+    } catch (const std::exception& e) {
+      throw InputError(fmt::format("{}: {}", cmd.flow_label, e.what()));
+    }
+    mesh = *cmd.flow;
+    one_d = mesh.scene == "couette" && mesh.faces() == mesh.cells() + 1;
+  }
   for (const auto& path : cmd.snapshots) {
     cfd::FlowField f;
     try {
@@ -187,25 +197,27 @@ int run_compartments(const Case& c, const CompartmentsCommand& cmd_in, const Run
   try {
     r = cp::build_network(mesh, f, o);
   } catch (const std::invalid_argument& e) {
-    throw InputError(fmt::format("{}: {}", cmd.snapshots.front(), e.what()));
+    throw InputError(fmt::format("{}: {}", cmd.flow ? cmd.flow_label : cmd.snapshots.front(), e.what()));
   } catch (const std::runtime_error& e) {
     // e.g. the flow reconciliation cannot factorise the flow graph of a snapshot whose face
     // fluxes are extreme (found by fuzzing): the snapshot's data, not a bug
-    throw InputError(fmt::format("{}: no compartments can be built from this flow field: {}", cmd.snapshots.front(), e.what()));
+    throw InputError(fmt::format("{}: no compartments can be built from this flow field: {}", cmd.flow ? cmd.flow_label : cmd.snapshots.front(), e.what()));
   }
   r.notes.insert(r.notes.end(), notes.begin(), notes.end());
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   // outputs
   std::filesystem::create_directories(opt.out_dir);
   const std::filesystem::path dir(opt.out_dir);
-  const std::string sources = fmt::format("{}", fmt::join(cmd.snapshots, ", "));
+  const std::string sources = cmd.flow ? cmd.flow_label : fmt::format("{}", fmt::join(cmd.snapshots, ", "));
+  if (cmd.network_out) *cmd.network_out = r.network;
   write_atomically((dir / "network.h5").string(), [&](const std::string& p) { write_network_h5(p, r, mesh, f, o.partition.method, sources, c.text(), c.effective_text(), o.reconcile); });
   write_atomically((dir / "compartments.vtu").string(), [&](const std::string& p) { write_compartments_vtu(p, mesh, r, one_d); });
-  std::string csv = "id,name,cells,volume_m3,alpha_s,beta0_m2.5_s,theta_m2_s2,beta0_spread_decades,residence_time_s,Da\n";
+  std::string csv = "id,name,cells,volume_m3,alpha_s,beta0_m2.5_s,theta_m2_s2,beta0_spread_decades,residence_time_s,Da,beta0_rate_m2.5_s\n";
   for (int k = 0; k < r.network.size(); ++k) {
     const auto& e = r.report[static_cast<std::size_t>(k)];
-    csv += fmt::format("{},{},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.9g},{:.6g}\n", k, r.network.name[static_cast<std::size_t>(k)], e.cells,
-                       e.volume, e.alpha, e.beta0, e.theta, e.beta0_spread, e.residence_time, e.damkohler);
+    csv += fmt::format("{},{},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.9g},{:.6g},{:.9g}\n", k, r.network.name[static_cast<std::size_t>(k)], e.cells,
+                       e.volume, e.alpha, e.beta0, e.theta, e.beta0_spread, e.residence_time, e.damkohler,
+                       r.network.beta0_rate.empty() ? std::nan("") : r.network.beta0_rate[static_cast<std::size_t>(k)]);
   }
   write_text_atomically(dir / "compartments.csv", csv);
   // the distribution of beta0 over the solids volume (thesis Figure 9.2, right): 40 bins in log10
@@ -236,7 +248,7 @@ int run_compartments(const Case& c, const CompartmentsCommand& cmd_in, const Run
   for (const auto& cc : mesh.cell_centre) planar = planar && std::abs(cc[2] - mesh.cell_centre.front()[2]) < 1e-12;
   std::vector<std::string> pngs{(dir / "beta0_distribution.png").string()};
   if (planar) pngs.push_back((dir / "compartments.png").string());
-  run_plot("plot_compartments.py", {(dir / "network.h5").string()}, pngs, opt.quiet);
+  if (opt.plots) run_plot("plot_compartments.py", {(dir / "network.h5").string()}, pngs, opt.quiet);
   if (!opt.quiet) {
     std::printf("hsgsim: %zu cells -> %d compartments (%s) in %.0f ms; imbalance %.2e -> %.2e (largest flow change %.3g, %d flows set to 0)\n",
                 mesh.cells(), r.network.size(), o.partition.method.c_str(), ms, r.imbalance_before, r.imbalance_after, r.max_change,

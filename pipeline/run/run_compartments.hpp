@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "cfd/field.hpp"
+#include "compartments/network.hpp"
 #include "pipeline/case/case.hpp"
 #include "pipeline/run/run_pbm.hpp"
 
@@ -18,6 +20,11 @@ struct CompartmentsCommand {
   std::vector<std::string> snapshots;
   std::optional<std::string> method;             //!< overrides compartments.method
   std::map<std::string, std::string> rename;     //!< target field -> name in the files
+  //! In memory instead of snapshots (a process's flow): this field, named `flow_label` in
+  //! messages and network.h5's `snapshots` attribute.
+  const cfd::FlowField* flow = nullptr;
+  std::string flow_label;
+  compartments::Network* network_out = nullptr;  //!< the network built, for a caller that goes on in memory
 };
 
 //! c: the case (its [material] and [compartments] tables; defaults when absent).

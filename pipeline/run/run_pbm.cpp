@@ -20,6 +20,9 @@ const std::string& default_case_text() {
 }
 
 PbmSetup pbm_setup_checked(const Case& c) {
+  if (!c.has("process") && !c.has("pbm.time.end"))
+    throw InputError(fmt::format("{}: pbm.time.end is missing; the end of the simulated granulation, e.g. [pbm.time] end = \"10 min\" "
+                                 "(or give [[process.stages]], whose durations set it)", c.source()));
   PbmSetup s = pbm_setup(c);
   try {
     (void)pbm::make_model(s.spec);  // grids and mechanisms validate their physical ranges

@@ -9,12 +9,19 @@
 
 namespace hsgsim::pipeline {
 
+struct FlowOutcome;  // pipeline/run/run_cfd.hpp
+
 struct RunOptions {
   std::string out_dir;
   bool quiet = false, verbose = false;
   std::string restart_dir;  //!< cfd transient scenes: continue from DIR/checkpoint.h5
   std::string command = "cfd";  //!< the subcommand that runs (for messages: "continue with hsgsim <command> ... --restart")
   double max_wall_s = 0.0;  //!< --max-wall: the run's wall-clock limit [s] (0: none); see run/stop.hpp
+  //! A process (run/process.hpp): the transient flow starts from the state in this
+  //! checkpoint.h5 (same scene and grid; another material or speed allowed), its clock at 0.
+  std::string warm_start;
+  FlowOutcome* flow_out = nullptr;  //!< filled by a transient flow that completes (a process goes on in memory)
+  bool plots = true;  //!< false: the flow and compartments draw no PNGs (a process draws its flows' maps at once)
 };
 
 //! The built-in default case (cases/granulation_3zone.toml, compiled in).

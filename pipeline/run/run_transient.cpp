@@ -14,6 +14,7 @@
 #include "pipeline/io/checkpoint_h5.hpp"
 #include "pipeline/io/flow_output.hpp"
 #include "pipeline/report/plots.hpp"
+#include "pipeline/run/run_cfd.hpp"
 #include "pipeline/run/stop.hpp"
 
 namespace hsgsim::pipeline {
@@ -156,6 +157,42 @@ void check_restart(const Case& c, const CfdSetup& setup, const Scene& sc, const 
     throw InputError(fmt::format("--restart {}: {}: {}", opt.restart_dir, cp, e.what()));
   }
 }
+// A warm start (a process's next flow): the last state of an earlier flow of this scene and
+// grid, of another material or speed, as the initial state; the clock, the history, the
+// averages and the steady-state detection start afresh. The solids inventory is the earlier
+// flow's scaled to this bed's (a granulation's bed gains the liquid's mass and changes its
+// envelope density), so that the flow's solids volume is the granules' envelope volume.
+void warm_start(const CfdSetup& setup, const Scene& sc, const std::string& path, cfd::TransientProgress& prog) {
+  Checkpoint k;
+  try {
+    k = read_checkpoint_h5(path);
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("warm start {}: {}", path, e.what()));
+  }
+  const cfd::Grid2D& g = *sc.grid;
+  if (k.scene != setup.scene || k.nx != g.nx() || k.ny != g.ny())
+    throw InputError(fmt::format("warm start {}: a flow of scene {} on {} x {} cells; this one is {} on {} x {}", path, k.scene, k.nx, k.ny,
+                                 setup.scene, g.nx(), g.ny()));
+  cfd::TwoFluidState s = std::move(k.progress.flow);
+  double want = 0.0, have = 0.0;
+  for (int c = 0; c < g.cells(); ++c) {
+    const double v = g.volume(c % g.nx(), c / g.nx());
+    want += prog.flow.alpha[static_cast<std::size_t>(c)] * v;
+    have += s.alpha[static_cast<std::size_t>(c)] * v;
+  }
+  // scale the solids fraction where it is below the packing limit's headroom; the scaled
+  // state must stay below packing_limit, else the bed of the new case starts from rest
+  const double f = have > 0.0 ? want / have : 1.0;
+  double amax = 0.0;
+  for (double a : s.alpha) amax = std::max(amax, a * f);
+  if (!(amax < setup.material.packing_limit)) return;
+  for (double& a : s.alpha) a *= f;  // the velocities stay; the solids fluxes scale with alpha
+  for (double& v : s.flux_s) v *= f;
+  s.time = 0.0;
+  s.step = 0;
+  for (auto* v : {&s.prev_alpha, &s.prev_ws, &s.prev_wg, &s.prev_us, &s.prev_ug, &s.prev_vs, &s.prev_vg}) v->clear();
+  prog.flow = std::move(s);
+}
 }  // namespace
 
 int run_transient_case(const Case& c, CfdSetup& setup, const RunOptions& opt) {
@@ -205,6 +242,7 @@ int run_transient_case(const Case& c, CfdSetup& setup, const RunOptions& opt) {
   } else {
     prog.flow = sc.initial;
     prog.alpha_bed = sc.alpha_bed;
+    if (!opt.warm_start.empty()) warm_start(setup, sc, opt.warm_start, prog);
   }
   std::filesystem::create_directories(dir / "snapshots");
   const std::string case_text = c.text(), case_effective = c.effective_text();
@@ -308,17 +346,28 @@ int run_transient_case(const Case& c, CfdSetup& setup, const RunOptions& opt) {
     write_text_atomically(dir / "surface_velocity.csv", t);
     outs.emplace_back("surface_velocity.csv");
   }
-  if (run_plot("plot_maps.py", {(dir / "fields.csv").string()}, {(dir / "maps.png").string()}, opt.quiet)) outs.emplace_back("maps.png");
+  if (opt.plots && run_plot("plot_maps.py", {(dir / "fields.csv").string()}, {(dir / "maps.png").string()}, opt.quiet)) outs.emplace_back("maps.png");
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  double tq = 0.0;
+  int k = 0;
+  for (const auto& h : prog.history)
+    if (h.time > prog.history.back().time - setup.control.steady_window) {
+      tq += h.torque[static_cast<std::size_t>(drive)];
+      ++k;
+    }
+  if (opt.flow_out) {
+    FlowOutcome& o = *opt.flow_out;
+    o.field = ff;
+    o.torque = k > 0 ? tq / k : 0.0;
+    o.steady = end == cfd::TransientEnd::steady;
+    o.time = prog.flow.time;
+    o.steps = prog.flow.step;
+    o.wall_s = wall_s;
+    o.mean_theta = prog.history.empty() ? 0.0 : prog.history.back().mean_theta;
+  }
   if (!opt.quiet) {
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double s = wall_s;
     const auto& r = prog.history.back();
-    double tq = 0.0;
-    int k = 0;
-    for (const auto& h : prog.history)
-      if (h.time > r.time - setup.control.steady_window) {
-        tq += h.torque[static_cast<std::size_t>(drive)];
-        ++k;
-      }
     std::printf("hsgsim: %s at t = %.5g s after %ld steps (%.1f s wall, %.2f us/cell/step); torque %.6g N m (mean of the last %.3g s)\n",
                 end == cfd::TransientEnd::steady ? "steady" : "end time, NOT steady", prog.flow.time, prog.flow.step, s,
                 prog.flow.step > 0 ? 1e6 * s / (static_cast<double>(prog.flow.step) * g.cells()) : 0.0, tq / k, setup.control.steady_window);
