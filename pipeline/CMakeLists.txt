@@ -1,6 +1,9 @@
-# The default case is compiled in: hsgsim run with no CASE runs it.
+# The default cases are compiled in: hsgsim run with no CASE runs the process (the granulation
+# over its stages, flow included); the 3-zone population balance is the PBM's default.
+file(READ ${PROJECT_SOURCE_DIR}/cases/disc_impeller_process.toml HSGSIM_DEFAULT_PROCESS)
 file(READ ${PROJECT_SOURCE_DIR}/cases/granulation_3zone.toml HSGSIM_DEFAULT_CASE)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cases/granulation_3zone.toml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cases/granulation_3zone.toml
+             ${PROJECT_SOURCE_DIR}/cases/disc_impeller_process.toml)
 configure_file(default_case.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/pipeline/default_case.hpp @ONLY)
 
 add_library(hsgsim_pipeline

@@ -199,7 +199,7 @@ int main(int argc, char** argv) {
       out->mark_running();
       rc = run_compartments(cc, comp_cmd, opt);
     } else {
-      const Case c = case_file.empty() ? Case::from_string(default_case_text(), "<built-in default case>", sets)
+      const Case c = case_file.empty() ? Case::from_string(default_process_text(), "<built-in default case>", sets)
                                        : Case::from_file(case_file, sets);
       const bool has_cfd = c.has("cfd"), has_pbm = c.has("pbm");
       if (check->parsed()) {

@@ -22,6 +22,13 @@ Growth::Growth(const Grid& grid, GrowthSpec spec)
     throw std::invalid_argument(fmt::format("{}: rate = {}; allowed: finite and >= 0", name(), spec_.rate));
   if (!(spec_.end > spec_.start))
     throw std::invalid_argument(fmt::format("{}: end = {} s must be after start = {} s", name(), spec_.end, spec_.start));
+  if (spec_.total != 0.0) {
+    if (!(spec_.total > 0.0) || !std::isfinite(spec_.total))
+      throw std::invalid_argument(fmt::format("{}: total = {} kg/s; allowed: finite and > 0", name(), spec_.total));
+    if (spec_.volume.size() != spec_.factor.size())
+      throw std::invalid_argument(fmt::format("{}: {} compartment volumes for {} compartments", name(), spec_.volume.size(), spec_.factor.size()));
+    spec_.rate = 1.0;  // the law's shape; scale() sets the rate
+  }
   axis_ = spec_.axis == GrowthAxis::solid ? &grid_.solid() : &grid_.liquid();
   if (!axis_->tracked()) throw std::invalid_argument("rewetting needs a liquid-mass grid ([pbm.grid] liquid_mass)");
   const Axis& other = spec_.axis == GrowthAxis::solid ? grid_.liquid() : grid_.solid();
@@ -61,11 +68,10 @@ int Growth::cell_of(int o, int p) const {
 
 std::vector<double> Growth::breakpoints() const { return window_breakpoints(spec_.start, spec_.end); }
 
-void Growth::add_rates(double t, const double* y, double* dydt) const {
-  if (!active(t)) return;
+template <class Flux>
+void Growth::for_each_flux(const double* y, Flux&& flux) const {
   const int n = axis_->size();
   const int K = layout_.K;
-  const bool solid = spec_.axis == GrowthAxis::solid;
   for (int k = 0; k < K; ++k) {
     const double f = spec_.factor[static_cast<std::size_t>(k)];
     if (f == 0.0) continue;
@@ -84,24 +90,52 @@ void Growth::add_rates(double t, const double* y, double* dydt) const {
         const double m = axis_->edge(e);
         const double per_mass = log_[static_cast<std::size_t>(up)] ? qf / m : qf;
         const double F = f * g[e] * per_mass;
-        if (F == 0.0) continue;
-        dydt[layout_.n(cell_of(o, up), k)] -= F;
-        if (e < n) {
-          dydt[layout_.n(cell_of(o, e), k)] += F;
-        } else {
-          const int c = cell_of(o, up);
-          dydt[layout_.out(k, kOutNumber)] += F;
-          dydt[layout_.out(k, kOutSolid)] += F * (solid ? m : grid_.xs(c));
-          dydt[layout_.out(k, kOutLiquid)] += F * (solid ? grid_.yl(c) : m);
-        }
+        if (F != 0.0) flux(k, o, up, e, m, F);
       }
     }
   }
 }
 
-void Growth::add_jacobian_diagonal(double t, const double*, double* diag) const {
+double Growth::scale(const double* y) const {
+  if (!(spec_.total > 0.0)) return 1.0;
+  const int n = axis_->size();
+  const bool solid = spec_.axis == GrowthAxis::solid;
+  // the mass rate of the scheme at unit scale: a flux F from section up to e moves F granules
+  // from the pivot of up to that of e (to the edge m, outside, at the top)
+  double rate = 0.0;
+  for_each_flux(y, [&](int k, int o, int up, int e, double m, double F) {
+    const int c = cell_of(o, up);
+    const double from = solid ? grid_.xs(c) : grid_.yl(c);
+    const double to = e < n ? (solid ? grid_.xs(cell_of(o, e)) : grid_.yl(cell_of(o, e))) : m;
+    rate += spec_.volume[static_cast<std::size_t>(k)] * F * (to - from);
+  });
+  return rate > 0.0 ? spec_.total / rate : 0.0;
+}
+
+void Growth::add_rates(double t, const double* y, double* dydt) const {
   if (!active(t)) return;
   const int n = axis_->size();
+  const bool solid = spec_.axis == GrowthAxis::solid;
+  const double s = scale(y);
+  if (s == 0.0) return;
+  for_each_flux(y, [&](int k, int o, int up, int e, double m, double F0) {
+    const double F = s * F0;
+    dydt[layout_.n(cell_of(o, up), k)] -= F;
+    if (e < n) {
+      dydt[layout_.n(cell_of(o, e), k)] += F;
+    } else {
+      const int c = cell_of(o, up);
+      dydt[layout_.out(k, kOutNumber)] += F;
+      dydt[layout_.out(k, kOutSolid)] += F * (solid ? m : grid_.xs(c));
+      dydt[layout_.out(k, kOutLiquid)] += F * (solid ? grid_.yl(c) : m);
+    }
+  });
+}
+
+void Growth::add_jacobian_diagonal(double t, const double* y, double* diag) const {
+  if (!active(t)) return;
+  const int n = axis_->size();
+  const double s = scale(y);  // with a total: the factor of the current state (its own dependence on y left to GMRES)
   for (int k = 0; k < layout_.K; ++k) {
     const double f = spec_.factor[static_cast<std::size_t>(k)];
     if (f == 0.0) continue;
@@ -110,7 +144,7 @@ void Growth::add_jacobian_diagonal(double t, const double*, double* diag) const 
         const double m = axis_->edge(p + 1);
         const double per = log_[static_cast<std::size_t>(p)] ? 1.0 / (m * width_[static_cast<std::size_t>(p)])
                                                              : 1.0 / width_[static_cast<std::size_t>(p)];
-        diag[layout_.n(cell_of(o, p), k)] -= f * g_[static_cast<std::size_t>(o) * (n + 1) + p + 1] * per;
+        diag[layout_.n(cell_of(o, p), k)] -= s * f * g_[static_cast<std::size_t>(o) * (n + 1) + p + 1] * per;
       }
   }
 }

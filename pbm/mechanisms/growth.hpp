@@ -16,6 +16,10 @@
 //! accumulators. The fluxes are computed from max(N, 0), so N >= 0 is invariant for the
 //! semi-discrete system. On a geometric grid, mass-proportional growth is uniform advection in
 //! ln(m): sigma t = ln(ratio) moves the distribution by one section.
+//!
+//! A spray (GrowthSpec::total > 0) fixes the mass flow instead of the rate: the law only says
+//! how it is shared among the granules (surface: in proportion to pi l^2), and the rate is set
+//! from the state at every evaluation, so the discrete scheme adds exactly `total` kg/s.
 
 #include <limits>
 #include <vector>
@@ -37,6 +41,13 @@ struct GrowthSpec {
   double start = 0.0;              //!< active for start <= t < end [s]
   double end = std::numeric_limits<double>::infinity();
   KernelParams material;           //!< densities for the surface law's diameter
+  //! > 0: a spray of this mass flow [kg/s]: the law only distributes it, its rate is set at
+  //! every evaluation so that the discrete scheme adds exactly `total` kg/s over the
+  //! compartments (sum_k factor_k V_k x the mass rate per m3 of compartment k), whatever the
+  //! granules' surface or mass does meanwhile (aggregation shrinks the surface); `rate` is
+  //! then unused. Needs `volume`.
+  double total = 0.0;
+  std::vector<double> volume;      //!< compartment volumes [m3] (with total)
 };
 
 class Growth final : public Mechanism {
@@ -54,8 +65,15 @@ class Growth final : public Mechanism {
 
   //! dm/dt [kg/s] of a granule with solid mass x and liquid mass y.
   [[nodiscard]] double speed(double x, double y) const;
+  //! The rate factor applied to the edge speeds: 1, or with a total the one that makes the
+  //! mass added per second equal to it for the state y (0 when nothing can grow).
+  [[nodiscard]] double scale(const double* y) const;
 
  private:
+  //! Calls flux(k, line, from_section, edge, edge_mass, F) for every non-zero number flux F
+  //! [1/(m3 s)] of the scheme at the spec's rate (through edge `edge` from section `from`).
+  template <class Flux>
+  void for_each_flux(const double* y, Flux&& flux) const;
   [[nodiscard]] bool active(double t) const { return t >= spec_.start && t < spec_.end; }
   // along-axis view of cell c = (i, j): line index o, position p
   [[nodiscard]] int cell_of(int o, int p) const;

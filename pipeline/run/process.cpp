@@ -668,15 +668,13 @@ int run_process(const Case& c, const RunOptions& opt) {
           nu.end = t_end;
           s.nucleation.push_back(nu);
         } else {
-          // rewetting, dy/dt = k x for every granule: k = rate / (solid mass in the receiving compartments)
-          double solid = 0.0;
-          for (int k = 0; k < K; ++k)
-            for (int c2 = 0; c2 < grid.cells(); ++c2)
-              solid += factor[static_cast<std::size_t>(k)] * net.volume[static_cast<std::size_t>(k)] * st.y[L.n(c2, k)] * grid.xs(c2);
+          // rewetting: the spray wets the granules' surface, dy/dt ~ pi l^2 for every granule,
+          // scaled at every evaluation so that exactly liquid_rate kg/s arrives (pbm::GrowthSpec::total)
           pbm::GrowthSpec g;
           g.axis = pbm::GrowthAxis::liquid;
-          g.law = pbm::GrowthLaw::mass;
-          g.rate = S.liquid_rate / solid;
+          g.law = pbm::GrowthLaw::surface;
+          g.total = S.liquid_rate;
+          g.volume = net.volume;
           g.factor = factor;
           g.start = st.t;
           g.end = t_end;
@@ -701,7 +699,13 @@ int run_process(const Case& c, const RunOptions& opt) {
             record(t, L, net.volume, yv);
             return !(t < t_end * (1.0 - 1e-12) && moved(now, st.flow.in) > P.flow_tolerance);
           });
-      st.pbm_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double seg_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      st.pbm_s += seg_s;
+      if (opt.verbose)
+        std::fprintf(stderr, "hsgsim: population %.6g -> %.6g s (%d compartments): %ld steps, %ld rhs, %ld GMRES iterations, %ld preconditioner setups, "
+                     "%ld error-test, %ld nonlinear and %ld linear convergence failures, %ld positivity projections, %.2f s\n",
+                     s.t_start, r.time.back(), K, r.stats.steps, r.stats.rhs_evals + r.stats.lin_rhs_evals, r.stats.lin_iters, r.stats.prec_setups,
+                     r.stats.err_test_fails, r.stats.nonlin_conv_fails, r.stats.lin_conv_fails, r.stats.projections, seg_s);
       st.pbm_steps += r.stats.steps;
       st.pbm_rhs += r.stats.rhs_evals + r.stats.lin_rhs_evals;
       if (r.failed) {

@@ -19,6 +19,11 @@ const std::string& default_case_text() {
   return t;
 }
 
+const std::string& default_process_text() {
+  static const std::string t(kDefaultProcess);
+  return t;
+}
+
 PbmSetup pbm_setup_checked(const Case& c) {
   if (!c.has("process") && !c.has("pbm.time.end"))
     throw InputError(fmt::format("{}: pbm.time.end is missing; the end of the simulated granulation, e.g. [pbm.time] end = \"10 min\" "

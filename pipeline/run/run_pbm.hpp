@@ -24,8 +24,11 @@ struct RunOptions {
   bool plots = true;  //!< false: the flow and compartments draw no PNGs (a process draws its flows' maps at once)
 };
 
-//! The built-in default case (cases/granulation_3zone.toml, compiled in).
+//! The population balance's default case (cases/granulation_3zone.toml, compiled in).
 const std::string& default_case_text();
+//! The built-in default of `hsgsim run` without a case: the granulation over its stages in the
+//! disc-impeller granulator, flow included (cases/disc_impeller_process.toml, compiled in).
+const std::string& default_process_text();
 //! pbm_setup plus the physics modules' own checks (grids, mechanisms), as InputError.
 PbmSetup pbm_setup_checked(const Case& c);
 //! Runs and writes DIR/pbm.h5, DIR/summary.csv, DIR/psd.png; returns the exit code

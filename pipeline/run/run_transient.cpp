@@ -319,6 +319,7 @@ int run_transient_case(const Case& c, CfdSetup& setup, const RunOptions& opt) {
   if (end == cfd::TransientEnd::interrupted) {
     // a signal or the wall-clock limit: the checkpoint (written by run_transient) continues it
     const bool wall = stop_reason() == StopReason::wall_limit;
+    if (opt.flow_out) return 130;  // a process's flow: the process says how to continue
     std::fprintf(stderr, "hsgsim: %s at t = %.6g s (step %ld); the checkpoint %s holds the state; continue with: hsgsim %s %s --out %s --restart %s%s\n",
                  stop_text().c_str(), prog.flow.time, prog.flow.step, (dir / "checkpoint.h5").c_str(), opt.command.c_str(), c.source().c_str(),
                  opt.out_dir.c_str(), opt.out_dir.c_str(), wall ? " (with a longer --max-wall, or none, and the same --set options)" : " (with the same --set options)");

@@ -35,7 +35,8 @@ endforeach()
 #     signal or a hang;
 #   sweep, study: hsgsim sweep (also over MPI) and hsgsim study (Richardson, GCI);
 #   beta0: one beta0 owner, the flow's field equal to the network's.
-foreach(t hardening:hardening_cli hostile_inputs:hostile_cli sweep:sweep_cli study:study_cli beta0:beta0_cli)
+#   process: a granulation over its stages (inventory, beta0, liquid, restart, bad stage keys).
+foreach(t hardening:hardening_cli hostile_inputs:hostile_cli sweep:sweep_cli study:study_cli beta0:beta0_cli process:process_cli)
   string(REPLACE ":" ";" pair ${t})
   list(GET pair 0 name)
   list(GET pair 1 script)

@@ -18,18 +18,18 @@ small=(--set 'pbm.time.end="20 s"' --set pbm.time.outputs=3 -q)
 
 # 1. a quote in --out is data: no command runs, the plot is written where asked
 evil="$OUT/x'; touch $OUT/PWNED; echo '"
-"$HSGSIM" run --out "$evil" "${small[@]}" || fail "run with a quoted --out exited $?"
+"$HSGSIM" run "$CASES/granulation_3zone.toml" --out "$evil" "${small[@]}" || fail "run with a quoted --out exited $?"
 [[ -e $OUT/PWNED ]] && fail "a shell ran the --out path"
 [[ -s $evil/psd.png && -s $evil/pbm.h5 ]] || fail "outputs missing under the quoted --out: $(ls "$evil")"
 grep -q '^status = "complete"' "$evil/status.toml" || fail "status.toml: $(cat "$evil/status.toml")"
-"$HSGSIM" run --out "$OUT/it's_run" "${small[@]}" && [[ -s "$OUT/it's_run/psd.png" ]] || fail "it's_run lost psd.png"
+"$HSGSIM" run "$CASES/granulation_3zone.toml" --out "$OUT/it's_run" "${small[@]}" && [[ -s "$OUT/it's_run/psd.png" ]] || fail "it's_run lost psd.png"
 
 # 2. unusable --out: refused at once, naming --out
 touch "$OUT/a_file"
-expect 2 "--out $OUT/a_file: exists and is not a directory" -- "$HSGSIM" run --out "$OUT/a_file" "${small[@]}"
+expect 2 "--out $OUT/a_file: exists and is not a directory" -- "$HSGSIM" run "$CASES/granulation_3zone.toml" --out "$OUT/a_file" "${small[@]}"
 expect 2 "--out /dev/full: exists and is not a directory" -- "$HSGSIM" pbm "$CASES/granulation_3zone.toml" --out /dev/full "${small[@]}"
-expect 2 '--out "": empty path' -- "$HSGSIM" run --out "" "${small[@]}"
-expect 2 "--out $OUT/a_file/sub: cannot create the directory" -- "$HSGSIM" run --out "$OUT/a_file/sub" "${small[@]}"
+expect 2 '--out "": empty path' -- "$HSGSIM" run "$CASES/granulation_3zone.toml" --out "" "${small[@]}"
+expect 2 "--out $OUT/a_file/sub: cannot create the directory" -- "$HSGSIM" run "$CASES/granulation_3zone.toml" --out "$OUT/a_file/sub" "${small[@]}"
 [[ $(cat "$OUT/a_file") == "" ]] || fail "a_file was written"
 
 # 3. a bad case creates no directory; a failed check leaves an existing one as it was
@@ -46,7 +46,7 @@ expect 2 "the compartments come from the flow" -- "$HSGSIM" run "$OUT/chain_bad.
 ms=$(( ($(date +%s%N) - start) / 1000000 ))
 [[ -e $OUT/chain_bad ]] && fail "the rejected chain created its output directory"
 [[ $ms -lt 5000 ]] || echo "note: the rejection took $ms ms"
-expect 2 "has no [cfd] flow to continue" -- "$HSGSIM" run --out "$OUT/r" --restart "$OUT/kept" -q
+expect 2 "has no [cfd] flow to continue" -- "$HSGSIM" run "$CASES/granulation_3zone.toml" --out "$OUT/r" --restart "$OUT/kept" -q
 
 # 5. a valid case of 100 kB (comments) runs and is stored whole
 { cat "$CASES/granulation_3zone.toml"; for i in $(seq 1 1500); do echo "# padding line $i: a long comment to pass the 64 KiB attribute limit"; done; } > "$OUT/big.toml"

@@ -24,17 +24,17 @@ q=(-q --set 'pbm.time.end="5 s"' --set pbm.time.outputs=2)
 try 2 "" -- "$H"
 try 2 "" -- "$H" frobnicate
 try 2 "" -- "$H" run --out
-try 2 "expected key.path=value" -- "$H" run --out "$OUT/o" --set "=3"
-try 2 "empty key" -- "$H" run --out "$OUT/o" --set "pbm..time=3"
-try 2 "pbm.time.end" -- "$H" run --out "$OUT/o" --set "pbm.time.end="
-try 2 "pbm.time.end" -- "$H" run --out "$OUT/o" --set 'pbm.time.end="-1 s"'
-try 2 "pbm.time.end" -- "$H" run --out "$OUT/o" --set 'pbm.time.end="1e400 s"'
-try 2 "pbm.time.end" -- "$H" run --out "$OUT/o" --set 'pbm.time.end="nan s"'
-try 2 "pbm.time.end" -- "$H" run --out "$OUT/o" --set 'pbm.time.end="3 kg"'
-try 2 "pbm.time.end" -- "$H" run --out "$OUT/o" --set 'pbm.time.end="1.3 s1.0.9"'
-try 2 "--max-wall" -- "$H" run --out "$OUT/o" --max-wall -1
-try 2 "--max-wall" -- "$H" run --out "$OUT/o" --max-wall "5 m"
-try 2 "--max-wall" -- "$H" run --out "$OUT/o" --max-wall "soon"
+try 2 "expected key.path=value" -- "$H" run "$base" --out "$OUT/o" --set "=3"
+try 2 "empty key" -- "$H" run "$base" --out "$OUT/o" --set "pbm..time=3"
+try 2 "pbm.time.end" -- "$H" run "$base" --out "$OUT/o" --set "pbm.time.end="
+try 2 "pbm.time.end" -- "$H" run "$base" --out "$OUT/o" --set 'pbm.time.end="-1 s"'
+try 2 "pbm.time.end" -- "$H" run "$base" --out "$OUT/o" --set 'pbm.time.end="1e400 s"'
+try 2 "pbm.time.end" -- "$H" run "$base" --out "$OUT/o" --set 'pbm.time.end="nan s"'
+try 2 "pbm.time.end" -- "$H" run "$base" --out "$OUT/o" --set 'pbm.time.end="3 kg"'
+try 2 "pbm.time.end" -- "$H" run "$base" --out "$OUT/o" --set 'pbm.time.end="1.3 s1.0.9"'
+try 2 "--max-wall" -- "$H" run "$base" --out "$OUT/o" --max-wall -1
+try 2 "--max-wall" -- "$H" run "$base" --out "$OUT/o" --max-wall "5 m"
+try 2 "--max-wall" -- "$H" run "$base" --out "$OUT/o" --max-wall "soon"
 try 2 "" -- "$H" run "$OUT" --out "$OUT/o"
 try 2 "" -- "$H" pbm /nonexistent.toml --out "$OUT/o"
 # case files

@@ -1,0 +1,113 @@
+#!/usr/bin/env bash
+# A granulation over its stages (issue 11), end to end on a small staged case (an 8 x 24 mesh,
+# 70 s of process): the outputs, the inventory and beta0 consistent across flow, network and
+# population (asserted as numbers), the liquid added, a run stopped by --max-wall and continued
+# with --restart equal to one that was not (and so the run deterministic), and bad stage keys
+# refused with exit 2 before any work.
+set -uo pipefail
+H=$1 CASES=$2 OUT=$3
+rm -rf "$OUT" && mkdir -p "$OUT"
+fail() { echo "FAIL: $*"; exit 1; }
+expect() {  # expect CODE FRAGMENT -- command...
+  local code=$1 frag=$2; shift 3
+  local err rc
+  err=$("$@" 2>&1 >/dev/null); rc=$?
+  [[ $rc -eq $code ]] || fail "exit $rc (expected $code) from: $* :: $err"
+  [[ $err == *"$frag"* ]] || fail "stderr lacks '$frag' from: $* :: $err"
+}
+# the small case: the default process on a coarse mesh, short stages
+/usr/bin/python3 - "$CASES/disc_impeller_process.toml" "$OUT/small.toml" <<'PY' || fail "cannot write the small case"
+import sys
+s = open(sys.argv[1]).read()
+for a, b in [('duration   = "30 s"', 'duration   = "10 s"'), ('duration    = "2 min"', 'duration    = "30 s"'),
+             ('duration = "5 min"', 'duration = "30 s"'), ('liquid_rate = "6.6e-5 kg/s"', 'liquid_rate = "2e-4 kg/s"'),
+             ('cells_r = 16', 'cells_r = 8'), ('cells_z = 48', 'cells_z = 24'), ('flow_tolerance  = 0.1', 'flow_tolerance  = 0.25'),
+             ('efficiency = 5e-6', 'efficiency = 2e-5')]:
+    assert a in s, a
+    s = s.replace(a, b)
+open(sys.argv[2], "w").write(s)
+PY
+small=$OUT/small.toml
+start=$(date +%s%N)
+"$H" run "$small" --out "$OUT/a" -q || fail "the staged run: exit $?"
+ms=$(( ($(date +%s%N) - start) / 1000000 ))
+for f in timeline.csv beta0_by_flow.csv pbm.h5 summary.csv report.html process_checkpoint.h5 flows/01-dry_mixing/flow.h5 flows/01-dry_mixing/network.h5; do
+  [[ -s $OUT/a/$f ]] || fail "missing $f: $(ls "$OUT/a")"
+done
+head -1 "$OUT/a/timeline.csv" | grep -q '^time_s,stage,d10_m,d50_m,d90_m,liquid_solid_ratio,torque_N_m,mean_beta0_m2_5_s,compartments,flow_solves' \
+  || fail "timeline.csv header: $(head -1 "$OUT/a/timeline.csv")"
+grep -q '^status = "complete"' "$OUT/a/status.toml" || fail "status: $(cat "$OUT/a/status.toml")"
+if /usr/bin/python3 -c 'import matplotlib' 2>/dev/null && [[ ${HSGSIM_PLOTS:-on} != off ]]; then
+  [[ -s $OUT/a/timeline.png ]] || fail "timeline.png missing"
+  grep -q 'data:image/png;base64,' "$OUT/a/report.html" || fail "report.html embeds no image"
+fi
+/usr/bin/python3 - "$OUT/a" "$small" <<'PY' || fail "inventory, beta0 or liquid inconsistent"
+import csv, glob, math, re, sys, h5py
+d, case = sys.argv[1], sys.argv[2]
+rows = list(csv.DictReader(open(d + "/timeline.csv")))
+flows = list(csv.DictReader(open(d + "/beta0_by_flow.csv")))
+assert len(flows) >= 3, len(flows)
+mass = {}
+for r in rows:  # the population's mass (solid + liquid) at each time
+    mass.setdefault(float(r["time_s"]), float(r["solid_mass_kg"]) + float(r["liquid_mass_kg"]))
+worst = {"inventory": 0.0, "beta0": 0.0, "m_n": 0.0}
+for k, fl in enumerate(flows, 1):
+    fd = glob.glob(f"{d}/flows/{k:02d}-*")[0]
+    with h5py.File(fd + "/flow.h5", "r") as f, h5py.File(fd + "/network.h5", "r") as n:
+        a, V, b = f["fields/alpha_s"][()], f["mesh/cell_volume"][()], f["fields/beta0"][()]
+        rho = float(fl["density_kg_m3"])
+        # 1. the flow's solids are the population's granules: sum alpha V rho_envelope = their mass
+        flow_mass = (a * V).sum() * rho
+        pop = mass[float(fl["time_s"])]
+        worst["inventory"] = max(worst["inventory"], abs(flow_mass / pop - 1))
+        # 2. the flow's solids-weighted beta0 is the network's, and the one of beta0_by_flow
+        fb = (a * V * b).sum() / (a * V).sum()
+        na, nv, nb = n["network/alpha_s"][()], n["network/volume"][()], n["network/beta0"][()]
+        nbm = (na * nv * nb).sum() / (na * nv).sum()
+        worst["beta0"] = max(worst["beta0"], abs(fb / nbm - 1), abs(float(fl["mean_beta0_m2_5_s"]) / nbm - 1))
+        # 3. the flow's m_n is the granules' number-mean mass, and its diameter their Sauter mean
+        eff = f["case_effective"][()].decode()
+        mn = float(re.search(r"mean_mass = ([0-9.eE+-]+)", eff).group(1))
+        worst["m_n"] = max(worst["m_n"], abs(mn / float(fl["mean_mass_kg"]) - 1))
+assert worst["inventory"] < 2e-8 and worst["beta0"] < 2e-8 and worst["m_n"] < 2e-8, worst  # the CSVs hold 9 digits
+# 4. the liquid added is the stages' rate x duration (2e-4 kg/s for 30 s)
+last = rows[-1]
+assert abs(float(last["liquid_mass_kg"]) / 6e-3 - 1) < 1e-6, last["liquid_mass_kg"]
+# 5. solid mass kept (no nucleation, no layering) and growth only after the liquid came
+solid = [float(r["solid_mass_kg"]) for r in rows]
+assert max(solid) / min(solid) - 1 < 1e-9, (min(solid), max(solid))
+d50 = {r["stage"]: float(r["d50_m"]) for r in rows}
+assert abs(float(rows[0]["d50_m"]) / d50["dry mixing"] - 1) < 1e-12, "the dry stage grew"
+assert d50["wet massing"] > 1.2 * d50["dry mixing"], d50
+print(f"process: {len(flows)} flows; inventory {worst['inventory']:.1e}, beta0 {worst['beta0']:.1e}, m_n {worst['m_n']:.1e}; "
+      f"d50 {1e3 * float(rows[0]['d50_m']):.4g} -> {1e3 * float(last['d50_m']):.4g} mm")
+PY
+# a run stopped by the wall-clock limit, continued with --restart: the same timeline
+limit=$(( ms * 45 / 100000 + 1 ))
+HSGSIM_PLOTS=off "$H" run "$small" --out "$OUT/b" -q --max-wall "$limit"; rc=$?
+if [[ $rc -eq 130 && -s $OUT/b/process_checkpoint.h5 ]]; then
+  HSGSIM_PLOTS=off "$H" run "$small" --out "$OUT/b" -q --restart "$OUT/b" || fail "--restart: exit $?"
+  cmp "$OUT/a/timeline.csv" "$OUT/b/timeline.csv" || fail "the restarted run's timeline differs"
+  diff <(cut -d, -f1-17 "$OUT/a/beta0_by_flow.csv") <(cut -d, -f1-17 "$OUT/b/beta0_by_flow.csv") || fail "the restarted run's flows differ"
+  echo "restart: stopped at --max-wall $limit s and continued: the same timeline"
+else
+  echo "note: --max-wall $limit s gave exit $rc (the run was too fast to stop mid-way); comparing a second run instead"
+  cmp "$OUT/a/timeline.csv" "$OUT/b/timeline.csv" || fail "two identical runs differ"
+fi
+# bad inputs: exit 2 naming the key and what is allowed, no output directory
+bad() {  # bad FRAGMENT SED-EXPRESSION
+  sed "$2" "$small" > "$OUT/bad.toml"
+  expect 2 "$1" -- "$H" run "$OUT/bad.toml" --out "$OUT/never" -q
+  [[ -e $OUT/never ]] && fail "a rejected case created its output directory"
+  return 0
+}
+bad "process.stages.durration" 's/^duration   = "10 s"/durration = "10 s"/'
+bad "process.stages.duration" 's/^duration   = "10 s"/duration = "-10 s"/'
+bad "wrong unit: expected a time" 's/^duration   = "10 s"/duration = "10 kg"/'
+bad "allowed: rewetting, nuclei" 's/^liquid_as   = "rewetting"/liquid_as = "spray"/'
+bad "unknown mechanism 'breakage'" 's/^mechanisms = \[\]/mechanisms = ["breakage"]/'
+bad "pbm.time" 's/^\[pbm.aggregation\]/[pbm.time]\nend = "1 min"\n\n[pbm.aggregation]/'
+bad "one value per row" 's/^restitution        = \[0.9, 0.8, 0.65, 0.5\]/restitution = [0.9, 0.8]/'
+bad "process.stages[1].name" 's/^name        = "liquid addition"/name = "a\/b"/'
+expect 2 "process checkpoint" -- "$H" run "$small" --out "$OUT/c" -q --restart "$OUT/a/flows"
+echo "process_cli: ok ($ms ms for the staged run)"
