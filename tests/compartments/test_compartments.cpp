@@ -331,3 +331,26 @@ TEST(Build, ACompartmentWithoutSolidsHasFiniteZeroMeans) {
   }
   EXPECT_EQ(empty, 1);
 }
+
+// beta0_rate: one compartment of cells with different alpha and beta0 aggregates (beta0 N^2,
+// N ~ alpha) as fast as its cells together: beta0_rate = sum beta0 alpha^2 V / (alpha_mean^2 V);
+// in a compartment of one alpha it is the solids-weighted beta0.
+TEST(Network, RateEquivalentBeta0) {
+  auto alpha = [](double x, double) { return x < 0.5 ? 0.5 : 0.05; };
+  auto beta0 = [](double x, double) { return x < 0.5 ? 1e-11 : 4e-11; };
+  const auto f = grid(10, 4, 0.1, alpha, beta0);
+  BuildOptions o;
+  o.partition.beta0_bins = 1;
+  o.partition.alpha_bins = 1;
+  const BuildResult r = build_network(f, prepare_fields(f, {}), o);
+  ASSERT_EQ(r.network.size(), 1);
+  const double am = 0.5 * (0.5 + 0.05);
+  const double rate = 0.5 * (1e-11 * 0.25 + 4e-11 * 0.0025) / (am * am);
+  const double weighted = (0.5 * 1e-11 + 0.05 * 4e-11) / (0.5 + 0.05);
+  EXPECT_NEAR(r.network.beta0_rate[0] / rate, 1.0, 1e-12);
+  EXPECT_NEAR(r.network.beta0[0] / weighted, 1.0, 1e-12);
+  EXPECT_NEAR(r.network.beta0_rate[0] / r.network.beta0[0], 1.3506494, 1e-6);  // the solids-weighted mean is 26 % slow here
+  const auto g = grid(10, 4, 0.1, [](double, double) { return 0.3; }, beta0);
+  const BuildResult u = build_network(g, prepare_fields(g, {}), o);
+  EXPECT_NEAR(u.network.beta0_rate[0] / u.network.beta0[0], 1.0, 1e-12);
+}

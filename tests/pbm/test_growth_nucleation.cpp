@@ -167,3 +167,92 @@ TEST(Rewetting, ConstantUptakeConservesNumberAndAddsLiquid) {
   // solid untouched
   EXPECT_NEAR(moment(g, L, y.data(), 0, 1, 0) / (1e12 * 1.5e-12), 1.0, 1e-12);
 }
+
+// A spray (GrowthSpec::total): exactly `total` kg/s of liquid arrive over two compartments of
+// different volume, while aggregation shrinks the surface that shares it out; number and
+// solid mass are kept.
+TEST(Rewetting, SprayAddsItsMassFlowExactlyWhileTheSurfaceShrinks) {
+  PbmSpec s;
+  s.solid = {1e-13, 2.0, 25};
+  s.liquid = {1e-14, 2.0, 30};
+  s.initial.shape = InitialShape::monodisperse;
+  s.initial.number = 1e12;
+  s.initial.solid_mass = 1.5e-12;
+  s.network = hsgsim::compartments::Network::single(2e-3);
+  s.network.name = {"a", "b"};
+  s.network.volume = {2e-3, 5e-3};
+  s.network.alpha_s = s.network.beta0 = s.network.theta = {NAN, NAN};
+  s.network.Q = {0.0, 1e-5, 1e-5, 0.0};
+  s.aggregation = AggregationSpec{"constant", {2e-13, 2e-13}};
+  GrowthSpec r;
+  r.axis = GrowthAxis::liquid;
+  r.law = GrowthLaw::surface;
+  r.total = 1e-6;  // kg/s
+  r.factor = {1.0, 0.0};  // sprayed onto compartment a only
+  r.volume = s.network.volume;
+  r.material = s.material;
+  s.growth = {r};
+  s.t_end = 20.0;
+  s.outputs = 5;
+  s.rtol = 1e-8;
+  std::unique_ptr<Model> m;
+  auto mm = make_model(s);
+  const PbmResult res = integrate(s, *mm);
+  ASSERT_FALSE(res.failed) << res.failure;
+  const auto& y0 = res.state.front();
+  const auto& y = res.state.back();
+  double liquid = 0.0, solid = 0.0, solid0 = 0.0, n0 = 0.0, n = 0.0;
+  for (int k = 0; k < 2; ++k) {
+    const double V = s.network.volume[static_cast<std::size_t>(k)];
+    liquid += V * total_liquid(*mm, y, k);
+    solid += V * total_solid(*mm, y, k);
+    solid0 += V * total_solid(*mm, y0, k);
+  }
+  const double shrink = moment(mm->grid(), mm->layout(), y.data(), 0, 0, 0) / moment(mm->grid(), mm->layout(), y0.data(), 0, 0, 0);
+  std::printf("spray: liquid %.9e kg (exact %.9e), number in a fell to %.3f of its start\n", liquid, r.total * s.t_end, shrink);
+  EXPECT_LT(rel(liquid, r.total * s.t_end), 1e-6);
+  EXPECT_LT(rel(solid, solid0), 1e-10);
+  EXPECT_LT(shrink, 0.7);  // aggregation did shrink the population (and its surface) meanwhile
+  (void)n0;
+  (void)n;
+}
+
+// A later stage continues a population: integrating 0 -> T/2 and then T/2 -> T from the state
+// reached (PbmSpec::t_start, y0) gives the one-piece result to within the tolerances.
+TEST(Continuation, TwoSegmentsFromTheStateReachedMatchOne) {
+  PbmSpec s = exponential_1d(1e12, 1e-12, 1e-14, 2.0, 30);
+  s.aggregation = AggregationSpec{"constant", {2e-13}};
+  s.t_end = 10.0;
+  s.outputs = 3;
+  auto m = make_model(s);
+  const PbmResult whole = integrate(s, *m);
+  ASSERT_FALSE(whole.failed);
+  PbmSpec a = s;
+  a.t_end = 5.0;
+  auto ma = make_model(a);
+  const PbmResult first = integrate(a, *ma);
+  PbmSpec b = s;
+  b.t_start = 5.0;
+  b.y0 = first.state.back();
+  auto mb = make_model(b);
+  const PbmResult second = integrate(b, *mb);
+  ASSERT_FALSE(second.failed);
+  ASSERT_DOUBLE_EQ(second.time.front(), 5.0);
+  ASSERT_DOUBLE_EQ(second.time.back(), 10.0);
+  const double n_whole = moment(m->grid(), m->layout(), whole.state.back().data(), 0, 0, 0);
+  const double n_two = moment(mb->grid(), mb->layout(), second.state.back().data(), 0, 0, 0);
+  const double n0 = moment(m->grid(), m->layout(), whole.state.front().data(), 0, 0, 0);
+  // the constant kernel: N(t) = N0 / (1 + beta N0 t / 2)
+  const double exact = n0 / (1.0 + 2e-13 * n0 * 10.0 / 2.0);
+  std::printf("continuation: N %.9e (one piece) %.9e (two) exact %.9e\n", n_whole, n_two, exact);
+  EXPECT_LT(rel(n_two, n_whole), 1e-5);
+  EXPECT_LT(rel(n_two, exact), 1e-3);
+  // a start state of the wrong size, or a start at or after the end, is refused
+  PbmSpec bad = b;
+  bad.y0.pop_back();
+  auto mbad = make_model(bad);
+  EXPECT_THROW((void)integrate(bad, *mbad), std::invalid_argument);
+  bad = b;
+  bad.t_start = 10.0;
+  EXPECT_THROW((void)integrate(bad, *mbad), std::invalid_argument);
+}

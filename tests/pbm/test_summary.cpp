@@ -157,3 +157,39 @@ TEST(Percentiles, ExponentialStartMatchesTheExactPercentiles2D) {
   EXPECT_LT(std::abs(percentile_errors_2d(2.0)[1]), 0.01);  // d50: was -2.4 %
   EXPECT_LT(std::abs(percentile_errors_2d(std::sqrt(2.0))[1]), 0.003);  // was -0.73 %
 }
+
+// The Sauter mean of one size is that size; of two it is sum n d^3 / sum n d^2; the envelope
+// volume is the granules' (m_s / rho_s + m_l / rho_l) / (1 - porosity), with what left the grid.
+TEST(Summary, SauterDiameterAndEnvelopeVolume) {
+  PbmSpec s;
+  s.solid = {1e-12, 2.0, 10};
+  s.liquid = {1e-13, 2.0, 8};
+  s.material.porosity = 0.25;
+  s.initial.shape = InitialShape::monodisperse;
+  s.initial.number = 1.0;
+  s.initial.solid_mass = 1e-11;
+  auto m = make_model(s);
+  const Grid& g = m->grid();
+  const Layout& L = m->layout();
+  std::vector<double> y(L.size(), 0.0);
+  const int c1 = g.cell(3, 2), c2 = g.cell(6, 4);
+  y[L.n(c1, 0)] = 4e6;
+  y[L.n(c2, 0)] = 1e6;
+  y[L.out(0, kOutNumber)] = 10.0;
+  y[L.out(0, kOutSolid)] = 10.0 * 1e-8;
+  y[L.out(0, kOutLiquid)] = 10.0 * 1e-9;
+  const std::vector<double> V{2e-3};
+  const VesselSummary v = summarise(g, L, V, s.material, y.data());
+  const double d1 = granule_diameter(g.xs(c1), g.yl(c1), s.material), d2 = granule_diameter(g.xs(c2), g.yl(c2), s.material);
+  const double d3 = granule_diameter(1e-8, 1e-9, s.material);
+  const double n1 = 4e6 * 2e-3, n2 = 1e6 * 2e-3, n3 = 10.0 * 2e-3;
+  const double d32 = (n1 * d1 * d1 * d1 + n2 * d2 * d2 * d2 + n3 * d3 * d3 * d3) / (n1 * d1 * d1 + n2 * d2 * d2 + n3 * d3 * d3);
+  EXPECT_NEAR(v.d32 / d32, 1.0, 1e-12);
+  const double env = (n1 * (g.xs(c1) / s.material.solid_density + g.yl(c1) / s.material.liquid_density) +
+                      n2 * (g.xs(c2) / s.material.solid_density + g.yl(c2) / s.material.liquid_density) +
+                      n3 * (1e-8 / s.material.solid_density + 1e-9 / s.material.liquid_density)) / 0.75;
+  EXPECT_NEAR(v.envelope_volume / env, 1.0, 1e-12);
+  // and it is the volume of spheres of the granules' diameters
+  const double spheres = std::numbers::pi / 6.0 * (n1 * d1 * d1 * d1 + n2 * d2 * d2 * d2 + n3 * d3 * d3 * d3);
+  EXPECT_NEAR(v.envelope_volume / spheres, 1.0, 1e-12);
+}

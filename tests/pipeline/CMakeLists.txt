@@ -1,4 +1,4 @@
-add_executable(test_pipeline test_sweep.cpp test_units.cpp test_case.cpp test_cfd_case.cpp test_snapshots.cpp test_checkpoint.cpp test_child.cpp test_h5.cpp)
+add_executable(test_pipeline test_process.cpp test_sweep.cpp test_units.cpp test_case.cpp test_cfd_case.cpp test_snapshots.cpp test_checkpoint.cpp test_child.cpp test_h5.cpp)
 target_link_libraries(test_pipeline PRIVATE hsgsim_pipeline GTest::gtest_main ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS test_pipeline MODULES ${VTK_LIBRARIES})
 gtest_discover_tests(test_pipeline DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit;pipeline")
