@@ -401,9 +401,13 @@ int finish_process(const Case& c, const ProcessSpec& P, const pbm::PbmSpec& B, c
   body += "<h2>The flows (the analogue of the thesis' Table 9.2)</h2>\n" + html::csv_table(st.flows_csv);
   body += "<h2>Timeline</h2>\n" + html::csv_table(st.timeline, 40);
   body += "<h2>Granule size distribution</h2>\n" + html::image((dir / "psd.png").string(), "psd.png");
+  const double chain_s = std::max(0.0, wall_s - st.cfd_s - st.compartments_s - st.pbm_s);
   body += "<h2>Wall time per part</h2>\n" +
-          html::parts_table({{"flow solves (cfd)", st.cfd_s}, {"compartments", st.compartments_s}, {"population balance", st.pbm_s},
-                             {"the chain itself (setup, mapping, outputs, plots)", std::max(0.0, wall_s - st.cfd_s - st.compartments_s - st.pbm_s)}});
+          html::parts_table({{"flow solves (cfd, with their outputs)", st.cfd_s}, {"compartments (with their outputs)", st.compartments_s},
+                             {"population balance", st.pbm_s}, {"the chain itself (setup, mapping, checkpoints, process outputs)", chain_s}}) +
+          "<p class=\"note\">The plots (timeline.png, psd.png, the flows' maps) are drawn after these times were taken.</p>\n";
+  write_text_atomically(dir / "timing.csv", fmt::format("part,wall_s\ncfd,{:.6f}\ncompartments,{:.6f}\npbm,{:.6f}\nchain,{:.6f}\ntotal,{:.6f}\n", st.cfd_s,
+                                                        st.compartments_s, st.pbm_s, chain_s, wall_s));
   body += "<h2>Settings (every key; bold: given by the case)</h2>\n" + html::settings_table(c);
   body += "<h2>The case as it ran (with --set)</h2>\n<pre>" + html::escape(c.effective_text()) + "</pre>\n";
   write_text_atomically(dir / "report.html", html::page("hsgsim process: " + c.source(), body));

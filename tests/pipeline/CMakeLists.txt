@@ -24,7 +24,7 @@ add_test(NAME cli.cfd_couette_transient_vs_steady COMMAND bash ${CMAKE_CURRENT_S
          ${PROJECT_SOURCE_DIR}/cases/couette_transient.toml ${CMAKE_CURRENT_BINARY_DIR}/cfd_couette_transient)
 set_tests_properties(cli.cfd_couette_transient_vs_steady PROPERTIES LABELS "e2e")
 # hsgsim check accepts the chain cases, whose compartments come from the flow
-foreach(chain couette_granulation disc_impeller_granulation)
+foreach(chain couette_granulation disc_impeller_granulation disc_impeller_process)
   add_test(NAME cli.check_${chain} COMMAND hsgsim check ${PROJECT_SOURCE_DIR}/cases/${chain}.toml)
   set_tests_properties(cli.check_${chain} PROPERTIES LABELS "e2e")
 endforeach()
