@@ -239,19 +239,21 @@ int main(int argc, char** argv) {
       } else if (!has_cfd) {
         rc = run_pbm_case(c, opt);
       } else {
-        // run: the flow, then (a chain) its compartments (DIR/network.h5) and the PBM on them
-        rc = run_cfd_case(c, opt);
+        // run: the flow, then (a chain) its compartments and the PBM on them, in memory (the
+        // files are outputs: flow.h5, network.h5, pbm.h5)
+        FlowOutcome flow;
+        RunOptions fo = opt;
+        fo.flow_out = &flow;
+        rc = run_cfd_case(c, fo);
         if (rc == 0 && has_pbm) {
           if (c.has("compartments")) {
             CompartmentsCommand chain;
-            chain.snapshots = {(std::filesystem::path(opt.out_dir) / "flow.h5").string()};
+            chain.flow = &flow.field;
+            chain.flow_label = fmt::format("the flow of {}", c.source());
+            hsgsim::compartments::Network net;
+            chain.network_out = &net;
             rc = run_compartments(c, chain, opt);
-            if (rc == 0) {
-              std::vector<std::string> more = sets;
-              more.push_back(fmt::format("pbm.exchange.network=\"{}\"",
-                                         std::filesystem::absolute(std::filesystem::path(opt.out_dir) / "network.h5").string()));
-              rc = run_pbm_case(Case::from_string(c.text(), c.source(), more), opt);
-            }
+            if (rc == 0) rc = run_pbm_case(c, opt, &net);
           } else {
             rc = run_pbm_case(c, opt);
           }

@@ -24,10 +24,13 @@ void check_case(const Case& c, const std::vector<std::string>& sets, bool want_c
       throw InputError(fmt::format("{}: with [cfd], [compartments] and [pbm] the compartments come from the flow; remove "
                                    "[[pbm.compartments]] and [pbm.exchange]",
                                    c.source()));
-    std::vector<std::string> more = sets;
-    if (c.has("pbm.aggregation") && c.string("pbm.aggregation.kernel") == "eke" && !c.has("pbm.aggregation.rate"))
-      more.emplace_back("pbm.aggregation.rate=1e-12");
-    (void)pbm_setup_checked(Case::from_string(c.text(), c.source(), more));
+    // the flow's compartments are not known before it runs: one stand-in compartment with a
+    // beta0, so that everything else of [pbm] is checked
+    compartments::Network stand_in = compartments::Network::single(1e-3);
+    stand_in.beta0 = {1e-12};
+    stand_in.alpha_s = {0.5};
+    stand_in.theta = {1e-3};
+    (void)pbm_setup_checked(c, &stand_in);
   } else {
     (void)pbm_setup_checked(c);
   }

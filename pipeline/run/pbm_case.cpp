@@ -19,9 +19,14 @@ const std::map<std::string, std::string>& kernel_units() {
   return u;
 }
 
-compartments::Network network_from_case(const Case& c, std::vector<const toml::table*>& tables) {
+compartments::Network network_from_case(const Case& c, std::vector<const toml::table*>& tables, const compartments::Network* given) {
   compartments::Network n;
   const toml::node* arr = c.root().at_path("pbm.compartments").node();
+  if (given) {
+    if (arr) throw c.error("pbm.compartments", "the compartments come from the flow; remove [[pbm.compartments]]");
+    if (c.has("pbm.exchange.network")) throw c.error("pbm.exchange.network", "the compartments come from the flow; remove pbm.exchange.network");
+    return *given;
+  }
   if (c.has("pbm.exchange.network")) {
     if (arr) throw c.error("pbm.exchange.network", "give either [[pbm.compartments]] or a network file, not both");
     std::filesystem::path p = c.string("pbm.exchange.network");
@@ -80,7 +85,7 @@ std::string to_carrier_flows(compartments::Network& n) {
   return "network Q (solids flux) divided by the source compartment's alpha_s: the carrier flow of granules per m3";
 }
 
-PbmSetup pbm_setup(const Case& c) {
+PbmSetup pbm_setup(const Case& c, const compartments::Network* network) {
   PbmSetup out;
   pbm::PbmSpec& s = out.spec;
   s.material.solid_density = c.quantity("material.density");
@@ -131,12 +136,13 @@ PbmSetup pbm_setup(const Case& c) {
   s.max_outside_fraction = c.real("pbm.solver.max_outside_fraction");
 
   std::vector<const toml::table*> tables;
-  s.network = network_from_case(c, tables);
+  s.network = network_from_case(c, tables, network);
+  const bool from_network = network || c.has("pbm.exchange.network");
   const int K = s.network.size();
   // A network file's Q is the solids volumetric flux (the contract). The population
   // balance carries granules per m3 of compartment, so a solids flux Q_kl moves Q_kl / alpha_k
   // m3 of compartment k: the carrier flow. (Flows in the case file are carrier flows.)
-  if (c.has("pbm.exchange.network")) {
+  if (from_network) {
     out.exchange_convention = to_carrier_flows(s.network);
   } else {
     out.exchange_convention = "pbm.exchange.flows: carrier flows (m3 of compartment per s)";

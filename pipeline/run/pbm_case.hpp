@@ -14,8 +14,10 @@ struct PbmSetup {
   std::string exchange_convention;  //!< what the exchange flows are (output attribute)
 };
 
-//! pbm.time.end absent (a process): t_end = 0, set by the caller.
-[[nodiscard]] PbmSetup pbm_setup(const Case& c);
+//! pbm.time.end absent (a process): t_end = 0, set by the caller. `network`: the compartments
+//! of the chain's flow, in memory (as a pbm.exchange.network file would give them: Q the solids
+//! flux, beta0 per compartment); then the case must not name compartments itself.
+[[nodiscard]] PbmSetup pbm_setup(const Case& c, const compartments::Network* network = nullptr);
 
 //! A network of the compartments (network.h5, or in memory) as the population balance takes
 //! it: Q, the solids volumetric flux (the contract), divided by the source compartment's

@@ -187,6 +187,12 @@ int run_cfd_case(const Case& c, const RunOptions& opt) {
     const std::string warning = packing_warning(r, cl, annular);
     if (!warning.empty()) std::fprintf(stderr, "hsgsim: warning: %s\n", warning.c_str());
     const cfd::FlowField ff = cfd::couette_flow_field(s, r, cl);
+    if (opt.flow_out) {
+      opt.flow_out->field = ff;
+      opt.flow_out->torque = r.torque;
+      opt.flow_out->steady = true;
+      opt.flow_out->wall_s = ms * 1e-3;
+    }
     const std::string status = warning.empty() ? "complete" : "complete; warning: " + warning;
     write_atomically((dir / "flow.h5").string(), [&](const std::string& p) { write_flow_h5(p, ff, c.text(), c.effective_text(), status); });
     write_atomically((dir / "flow.vtu").string(), [&](const std::string& p) { write_flow_vtu(p, ff, annular); });
@@ -229,6 +235,7 @@ int run_cfd_case(const Case& c, const RunOptions& opt) {
     write_text_atomically(dir / "history.csv", t);
     const cfd::LocalState last = cl.at(setup.cooling.alpha, h.theta.back(), 0.0);
     const cfd::FlowField ff = cfd::uniform_flow_field("homogeneous_cooling", last, h.time.back(), cl, setup.psi, setup.mean_mass);
+    if (opt.flow_out) opt.flow_out->field = ff;
     write_atomically((dir / "flow.h5").string(), [&](const std::string& p) { write_flow_h5(p, ff, c.text(), c.effective_text(), "complete"); });
     write_atomically((dir / "flow.vtu").string(), [&](const std::string& p) { write_flow_vtu(p, ff, false); });
     if (!opt.quiet)
@@ -246,6 +253,10 @@ int run_cfd_case(const Case& c, const RunOptions& opt) {
   }
   if (stop_requested()) return stopped("simple-shear solve", opt);
   const cfd::FlowField ff = cfd::uniform_flow_field("simple_shear", st, 0.0, cl, setup.psi, setup.mean_mass);
+  if (opt.flow_out) {
+    opt.flow_out->field = ff;
+    opt.flow_out->steady = true;
+  }
   write_atomically((dir / "flow.h5").string(), [&](const std::string& p) { write_flow_h5(p, ff, c.text(), c.effective_text(), "complete"); });
   write_atomically((dir / "flow.vtu").string(), [&](const std::string& p) { write_flow_vtu(p, ff, false); });
   write_text_atomically(dir / "history.csv",

@@ -24,11 +24,11 @@ const std::string& default_process_text() {
   return t;
 }
 
-PbmSetup pbm_setup_checked(const Case& c) {
+PbmSetup pbm_setup_checked(const Case& c, const compartments::Network* network) {
   if (!c.has("process") && !c.has("pbm.time.end"))
     throw InputError(fmt::format("{}: pbm.time.end is missing; the end of the simulated granulation, e.g. [pbm.time] end = \"10 min\" "
                                  "(or give [[process.stages]], whose durations set it)", c.source()));
-  PbmSetup s = pbm_setup(c);
+  PbmSetup s = pbm_setup(c, network);
   try {
     (void)pbm::make_model(s.spec);  // grids and mechanisms validate their physical ranges
   } catch (const std::invalid_argument& e) {
@@ -39,9 +39,9 @@ PbmSetup pbm_setup_checked(const Case& c) {
   return s;
 }
 
-int run_pbm_case(const Case& c, const RunOptions& opt) {
+int run_pbm_case(const Case& c, const RunOptions& opt, const compartments::Network* network) {
   // 1. the case
-  const PbmSetup setup = pbm_setup_checked(c);
+  const PbmSetup setup = pbm_setup_checked(c, network);
   const pbm::PbmSpec& s = setup.spec;
   // 2. the model
   auto model = pbm::make_model(s);

@@ -30,9 +30,10 @@ const std::string& default_case_text();
 //! disc-impeller granulator, flow included (cases/disc_impeller_process.toml, compiled in).
 const std::string& default_process_text();
 //! pbm_setup plus the physics modules' own checks (grids, mechanisms), as InputError.
-PbmSetup pbm_setup_checked(const Case& c);
+PbmSetup pbm_setup_checked(const Case& c, const compartments::Network* network = nullptr);
 //! Runs and writes DIR/pbm.h5, DIR/summary.csv, DIR/psd.png; returns the exit code
 //! (0, or 3 after a numerical failure, with DIR/pbm.failed.h5 holding the last good state).
-int run_pbm_case(const Case& c, const RunOptions& opt);
+//! `network`: the chain's compartments, in memory (pbm_setup).
+int run_pbm_case(const Case& c, const RunOptions& opt, const compartments::Network* network = nullptr);
 
 }  // namespace hsgsim::pipeline
