@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pbm/mechanisms/aggregation.hpp"
+
 namespace hsgsim::pbm {
 
 Model::Model(Grid grid, const compartments::Network& network)
@@ -22,6 +24,15 @@ Model::Model(Grid grid, const compartments::Network& network)
 }
 
 void Model::add(std::unique_ptr<Mechanism> m) { mech_.push_back(std::move(m)); }
+
+bool Model::set_kernel_scale(const std::vector<double>& scale) {
+  for (auto& m : mech_)
+    if (auto* a = dynamic_cast<Aggregation*>(m.get())) {
+      a->set_scale(scale);
+      return true;
+    }
+  return false;
+}
 
 std::vector<std::string> Model::mechanism_names() const {
   std::vector<std::string> n;

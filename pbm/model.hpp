@@ -45,6 +45,9 @@ class Model final : public OdeProblem {
   [[nodiscard]] bool has_exchange() const { return exchange_; }
   [[nodiscard]] const Eigen::MatrixXd& exchange_matrix() const { return E_; }
   [[nodiscard]] std::vector<std::string> mechanism_names() const;
+  //! Sets the aggregation mechanism's kernel scale per compartment (pbm::Aggregation::set_scale);
+  //! false when the model has no aggregation.
+  bool set_kernel_scale(const std::vector<double>& scale);
 
   [[nodiscard]] std::size_t size() const override { return layout_.size(); }
   void rhs(double t, const double* y, double* ydot) const override;

@@ -10,6 +10,15 @@
 
 namespace hsgsim::pbm {
 
+void Aggregation::set_scale(std::vector<double> scale) {
+  if (scale.size() != scale_.size())
+    throw std::invalid_argument(fmt::format("aggregation: {} kernel scales for {} compartments", scale.size(), scale_.size()));
+  for (std::size_t k = 0; k < scale.size(); ++k)
+    if (!(scale[k] >= 0.0) || !std::isfinite(scale[k]))
+      throw std::invalid_argument(fmt::format("aggregation: kernel scale of compartment {} = {}; allowed: finite and >= 0", k, scale[k]));
+  scale_ = std::move(scale);
+}
+
 Aggregation::Aggregation(const Grid& grid, const Kernel& kernel, std::vector<double> scale)
     : grid_(grid), layout_{grid.cells(), static_cast<int>(scale.size())}, scale_(std::move(scale)) {
   for (std::size_t k = 0; k < scale_.size(); ++k)

@@ -44,6 +44,9 @@ class Aggregation final : public Mechanism {
 
   [[nodiscard]] std::size_t pair_count() const { return a_.size() + out_a_.size(); }
   [[nodiscard]] const std::vector<double>& scale() const { return scale_; }
+  //! New kernel scales (same K, each finite and >= 0), keeping the pair tables: a process
+  //! carries beta0 along the growth between flows without reassembling the model.
+  void set_scale(std::vector<double> scale);
 
  private:
   void birth_into(int c, const double* y, double* B, double* X, double* Y) const;

@@ -41,8 +41,13 @@ double WettingColumn::at(double x, double constant) const {
 
 ProcessSpec process_setup(const Case& c) {
   ProcessSpec p;
-  if (!c.has("cfd") || c.string("cfd.scene") != "disc_impeller")
-    throw c.error("process", "a process needs [cfd] with scene = \"disc_impeller\" (the granulator whose impeller speed each stage sets)");
+  bool solves = false;  // some stage solves its flow (the others give a snapshot)
+  if (const toml::node* arr = c.root().at_path("process.stages").node(); arr && arr->is_array())
+    for (const auto& e : *arr->as_array())
+      solves = solves || !e.as_table()->get("snapshot");
+  if (solves && (!c.has("cfd") || c.string("cfd.scene") != "disc_impeller"))
+    throw c.error("process", "a process needs [cfd] with scene = \"disc_impeller\" (the granulator whose impeller speed each stage sets), "
+                             "or a snapshot for every stage (process.stages.snapshot)");
   if (!c.has("compartments")) throw c.error("process", "a process needs [compartments] (how each stage's flow is divided)");
   if (!c.has("pbm")) throw c.error("process", "a process needs [pbm] (the granules: [pbm.grid], [pbm.initial], mechanisms)");
   const std::pair<const char*, const char*> replaced[] = {
@@ -66,7 +71,7 @@ ProcessSpec process_setup(const Case& c) {
   const toml::node* arr = c.root().at_path("process.stages").node();
   if (!arr || !arr->is_array() || arr->as_array()->empty())
     throw c.error("process", "no [[process.stages]]: give at least one stage (name, duration)");
-  const double case_speed = c.quantity("cfd.disc_impeller.speed");
+  const double case_speed = solves ? c.quantity("cfd.disc_impeller.speed") : 0.0;
   int i = 0;
   for (const auto& e : *arr->as_array()) {
     const auto& t = *e.as_table();
@@ -92,6 +97,13 @@ ProcessSpec process_setup(const Case& c) {
       s.nucleus_solid = *xs;
       s.nucleus_liquid = *yl;
     }
+    if (const toml::node* n = t.get("snapshot")) {
+      fs::path path = n->as_string()->get();
+      if (path.is_relative()) path = fs::path(c.source()).parent_path() / path;
+      std::error_code ec;
+      if (!fs::is_regular_file(path, ec)) throw c.error_at(n, label + ".snapshot", fmt::format("{}: no such file", path.string()));
+      s.snapshot = fs::absolute(path).string();
+    }
     if (s.liquid_rate > 0.0 && !c.has("pbm.grid.liquid_mass"))
       throw c.error_at(&e, label + ".liquid_rate", "the granules carry no liquid: add [pbm.grid] liquid_mass");
     s.aggregation = c.has("pbm.aggregation");
@@ -115,6 +127,7 @@ ProcessSpec process_setup(const Case& c) {
   p.output_interval = c.quantity("process.output_interval");
   p.d50 = c.string("process.flow_diameter") == "d50";
   p.warm_start = c.string("process.warm_start") == "yes";
+  p.extrapolate = c.string("process.beta0_between_flows") == "extrapolated";
   if (c.has("process.wetting")) {
     std::vector<double> ratio;
     if (c.has("process.wetting.liquid_solid_ratio"))
@@ -182,6 +195,11 @@ struct FlowState {
   FlowInputs in;
   compartments::Network net;  // raw: Q the solids flux
   double torque = 0, mean_beta0 = 0, mean_theta = 0;
+  //! beta0 between this flow and the next: mean beta0 ~ d^exponent, the secant through the
+  //! previous flow at the same speed (1.5, m_n's share alone, without one)
+  double exponent = 1.5;
+  int stage = -1;         // the stage that solved (or read) it
+  bool snapshot = false;  // read from the stage's snapshot, not solved
 };
 
 struct Checkpointed {
@@ -259,7 +277,8 @@ void write_checkpoint(const std::string& path, const Checkpointed& k, const std:
   h5::write(g, "index", {static_cast<double>(k.flow.index)}, {1});
   h5::write_text(g, "dir", k.flow.dir);
   h5::write(g, "inputs", {in.speed, in.diameter, in.density, in.restitution, in.specularity, in.mass, in.mean_mass, in.liquid_solid}, {8});
-  h5::write(g, "results", {k.flow.torque, k.flow.mean_beta0, k.flow.mean_theta}, {3});
+  h5::write(g, "results", {k.flow.torque, k.flow.mean_beta0, k.flow.mean_theta, k.flow.exponent, static_cast<double>(k.flow.stage),
+                           k.flow.snapshot ? 1.0 : 0.0}, {6});
   const auto K = static_cast<hsize_t>(k.flow.net.size());
   h5::write(g, "volume", k.flow.net.volume, {K}, "m3");
   h5::write(g, "alpha_s", k.flow.net.alpha_s, {K});
@@ -304,11 +323,14 @@ Checkpointed read_checkpoint(const std::string& path, const std::string& case_ef
     k.flow.dir = h5::read_text(g, "dir");
     const auto in = h5::read(g, "inputs");
     const auto res = h5::read(g, "results");
-    if (in.size() != 8 || res.size() != 3) throw InputError(fmt::format("{}: /flow/inputs or /flow/results has the wrong size", path));
+    if (in.size() != 8 || res.size() != 6) throw InputError(fmt::format("{}: /flow/inputs or /flow/results has the wrong size", path));
     k.flow.in = {in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7]};
     k.flow.torque = res[0];
     k.flow.mean_beta0 = res[1];
     k.flow.mean_theta = res[2];
+    k.flow.exponent = res[3];
+    k.flow.stage = static_cast<int>(res[4]);
+    k.flow.snapshot = res[5] != 0.0;
     auto& n = k.flow.net;
     n.volume = h5::read(g, "volume");
     n.alpha_s = h5::read(g, "alpha_s");
@@ -466,7 +488,10 @@ int run_process(const Case& c, const RunOptions& opt) {
     in.liquid_solid = solid > 0.0 ? liquid / solid : 0.0;
     in.restitution = P.restitution.at(in.liquid_solid, case_e);
     in.specularity = P.specularity.at(in.liquid_solid, case_spec);
-    in.mean_mass = in.mass / (s.number + s.outside_number);
+    // m_n of beta0 (Eq. 8.5): the flow's particle, the granule of diameter d and the envelope
+    // density (theta_s = m Theta belongs to the particle whose Theta the flow computes), unless
+    // [beta0] mean_mass gives it
+    in.mean_mass = beta0_mass_given ? c.quantity("beta0.mean_mass") : in.density * std::numbers::pi * in.diameter * in.diameter * in.diameter / 6.0;
     return std::pair{in, s};
   };
 
@@ -502,9 +527,10 @@ int run_process(const Case& c, const RunOptions& opt) {
     double t = 0.0;
     for (const auto& s : P.stages) t_stage_end.push_back(t += s.duration);
   }
+  double beta0_factor = 1.0;  // beta0 in force / the last flow's (process.beta0_between_flows)
   auto timeline_row = [&](double t, int si, const pbm::VesselSummary& s, const FlowInputs& in) {
     st.timeline += fmt::format("{:.9g},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{:.9g},{:.9g},{:.9g}\n", t, P.stages[static_cast<std::size_t>(si)].name,
-                               s.d10, s.d50, s.d90, in.liquid_solid, st.flow.torque, st.flow.mean_beta0, st.flow.net.size(), st.flow.index, s.d32,
+                               s.d10, s.d50, s.d90, in.liquid_solid, st.flow.torque, st.flow.mean_beta0 * beta0_factor, st.flow.net.size(), st.flow.index, s.d32,
                                s.solid_mass + s.outside_solid, s.liquid_mass + s.outside_liquid);
   };
   auto record = [&](double t, const pbm::Layout& L, const std::vector<double>& vol, const std::vector<double>& y) {
@@ -535,7 +561,9 @@ int run_process(const Case& c, const RunOptions& opt) {
     if (st.flow.index > 0 || by_mass)  // the first flow keeps the case's bed; later ones hold the granules' mass
       sets.push_back(by_mass ? "cfd.disc_impeller.bed_mass=" + num(in.mass)
                              : "cfd.disc_impeller.bed_height=" + num(in.mass / (in.density * bed_alpha * std::numbers::pi * R * R)));
-    if (!beta0_mass_given) sets.push_back("beta0.mean_mass=" + num(in.mean_mass));
+    f.stage = si;
+    f.snapshot = !S.snapshot.empty();
+    if (f.snapshot) sets.resize(3);  // a snapshot's compartments read the granules' material only
     const Case fc = Case::from_string(c.text(), c.source(), sets);
     RunOptions fo = opt;
     fo.out_dir = (dir / f.dir).string();
@@ -543,15 +571,24 @@ int run_process(const Case& c, const RunOptions& opt) {
     fo.plots = false;  // the maps of all flows are drawn at the end, in one Python run
     fo.restart_dir.clear();
     FlowOutcome outcome;
+    outcome.torque = std::numeric_limits<double>::quiet_NaN();
     fo.flow_out = &outcome;
-    if (P.warm_start && st.flow.index > 0) fo.warm_start = (flows_from / st.flow.dir / "checkpoint.h5").string();
+    const fs::path last_checkpoint = flows_from / st.flow.dir / "checkpoint.h5";
+    if (P.warm_start && st.flow.index > 0 && !st.flow.snapshot && fs::exists(last_checkpoint)) fo.warm_start = last_checkpoint.string();
     const auto t0 = std::chrono::steady_clock::now();
-    const int rc = run_cfd_case(fc, fo);
-    st.cfd_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (rc != 0) return rc;
+    if (!f.snapshot) {
+      const int rc = run_cfd_case(fc, fo);
+      st.cfd_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (rc != 0) return rc;
+    }
     const auto t1 = std::chrono::steady_clock::now();
     CompartmentsCommand cc;
-    cc.flow = &outcome.field;
+    if (f.snapshot) {
+      fs::create_directories(fo.out_dir);
+      cc.snapshots = {S.snapshot};
+    } else {
+      cc.flow = &outcome.field;
+    }
     cc.flow_label = fmt::format("flow {} ({}, t = {:.6g} s)", f.index, S.name, t);
     cc.network_out = &f.net;
     const int rc2 = run_compartments(fc, cc, fo);
@@ -561,6 +598,9 @@ int run_process(const Case& c, const RunOptions& opt) {
     f.torque = outcome.torque;
     f.mean_beta0 = solids_mean(f.net, f.net.beta0);
     f.mean_theta = solids_mean(f.net, f.net.theta);
+    if (st.flow.index > 0 && st.flow.in.speed == in.speed && std::abs(std::log(in.diameter / st.flow.in.diameter)) > 0.02 && st.flow.mean_beta0 > 0.0 &&
+        f.mean_beta0 > 0.0)
+      f.exponent = std::log(f.mean_beta0 / st.flow.mean_beta0) / std::log(in.diameter / st.flow.in.diameter);
     for (int k = 0; k < f.net.size(); ++k)
       if (!(f.net.alpha_s[static_cast<std::size_t>(k)] > 0.0) || !std::isfinite(f.net.beta0[static_cast<std::size_t>(k)]))
         throw InputError(fmt::format("{}: compartment {} has alpha_s {} and beta0 {}: no granules can be placed there", cc.flow_label, k,
@@ -592,6 +632,7 @@ int run_process(const Case& c, const RunOptions& opt) {
       st.y = redistribute(pbm::Layout{grid.cells(), st.flow.net.size()}, st.flow.net.volume, st.y, f.net);
     }
     st.flow = std::move(f);
+    flows_from = dir;  // the next warm start reads this flow, written here
     return 0;
   };
 
@@ -603,15 +644,24 @@ int run_process(const Case& c, const RunOptions& opt) {
                   return v;
                 }(), ", ")).c_str());
   const double wall_before = st.wall_before;
+  // checkpoints: after every flow solve, at every stage's end, when stopped, and otherwise at
+  // most every 10 s of wall time (a restart from any segment boundary gives the same numbers)
+  auto last_save = std::chrono::steady_clock::now();
   auto save = [&] {
+    last_save = std::chrono::steady_clock::now();
     st.wall_before = wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t_run).count();
     write_atomically(cp_path.string(), [&](const std::string& p) { write_checkpoint(p, st, case_effective); });
     st.wall_before = wall_before;
   };
   std::string failure;
+  // the population's model: assembled for each flow's network and stage, its kernel scale set
+  // for every segment (the pair tables stay)
+  std::unique_ptr<pbm::Model> model;
+  int model_flow = -1, model_stage = -1;
   for (int si = st.stage; si < static_cast<int>(P.stages.size()); ++si) {
     const StageSpec& S = P.stages[static_cast<std::size_t>(si)];
     const double t_end = t_stage_end[static_cast<std::size_t>(si)];
+    const double t_begin = si == 0 ? 0.0 : t_stage_end[static_cast<std::size_t>(si) - 1];
     st.stage = si;
     while (st.t < t_end * (1.0 - 1e-12)) {
       // 1. the flow for the granules as they are, when they (or the speed) have moved
@@ -619,7 +669,9 @@ int run_process(const Case& c, const RunOptions& opt) {
       const pbm::Layout L0{grid.cells(), have ? st.flow.net.size() : 1};
       const auto [in, sum0] = have ? granules(L0, st.flow.net.volume, st.y, S.speed) : granules(L0, {1.0}, y_shape, S.speed);
       bool solved = false;
-      if (!have || S.speed != st.flow.in.speed || moved(in, st.flow.in) > P.flow_tolerance) {
+      const bool need = !have || (S.snapshot.empty() ? st.flow.snapshot || S.speed != st.flow.in.speed || moved(in, st.flow.in) > P.flow_tolerance
+                                                     : !(st.flow.snapshot && st.flow.stage == si));  // a snapshot stands for its stage
+      if (need) {
         if (stop_requested()) break;
         const int rc = solve_flow(si, st.t, in);
         if (rc == 130) break;  // stopped: the checkpoint of the last segment continues it
@@ -633,18 +685,27 @@ int run_process(const Case& c, const RunOptions& opt) {
       const compartments::Network& net = st.flow.net;
       const int K = net.size();
       const pbm::Layout L{grid.cells(), K};
+      // beta0 between flows: held, or carried along the granules' growth by the secant
+      // exponent of the last two flows (one output interval at a time)
+      beta0_factor = P.extrapolate && !solved ? std::pow(in.diameter / st.flow.in.diameter, st.flow.exponent) : 1.0;
+      double seg_end = P.extrapolate ? std::min(t_end, st.t + P.output_interval) : t_end;
+      if (t_end - seg_end < 1e-9 * t_end) seg_end = t_end;
       if (st.times.empty() || solved) {
         const auto [in1, s1] = granules(L, net.volume, st.y, S.speed);
         timeline_row(st.t, si, s1, in1);
         record(st.t, L, net.volume, st.y);
       }
+      if (solved) save();
       // 2. the population over the rest of the stage, or until the granules have moved
       pbm::PbmSpec s = B;
       s.network = net;
       (void)to_carrier_flows(s.network);
       if (s.aggregation && !S.aggregation) s.aggregation.reset();
       if (s.aggregation) {
-        if (s.aggregation->kernel == "eke") s.aggregation->scale = net.beta0_rate;  // the granules follow the solids within a compartment
+        if (s.aggregation->kernel == "eke") {
+          s.aggregation->scale = net.beta0_rate;  // the granules follow the solids within a compartment
+          for (double& b : s.aggregation->scale) b *= beta0_factor;
+        }
         else s.aggregation->scale.assign(static_cast<std::size_t>(K), B.aggregation->scale.front());
       }
       s.growth.clear();
@@ -668,7 +729,7 @@ int run_process(const Case& c, const RunOptions& opt) {
           nu.solid_mass = S.nucleus_solid;
           nu.liquid_mass = S.nucleus_liquid;
           nu.factor = factor;
-          nu.start = st.t;
+          nu.start = t_begin;
           nu.end = t_end;
           s.nucleation.push_back(nu);
         } else {
@@ -680,18 +741,24 @@ int run_process(const Case& c, const RunOptions& opt) {
           g.total = S.liquid_rate;
           g.volume = net.volume;
           g.factor = factor;
-          g.start = st.t;
+          g.start = t_begin;
           g.end = t_end;
           g.material = mat;
           s.growth.push_back(g);
         }
       }
       s.t_start = st.t;
-      s.t_end = t_end;
-      s.outputs = std::max(2, static_cast<int>(std::ceil((t_end - st.t) / P.output_interval - 1e-9)) + 1);
+      s.t_end = seg_end;
+      s.outputs = std::max(2, static_cast<int>(std::ceil((seg_end - st.t) / P.output_interval - 1e-9)) + 1);
       s.y0 = st.y;
-      auto model = pbm::make_model(s);
-      const auto t0 = std::chrono::steady_clock::now();
+      const auto t0 = std::chrono::steady_clock::now();  // the model's assembly counts as the population balance's
+      if (!model || model_flow != st.flow.index || model_stage != si) {
+        model = pbm::make_model(s);
+        model_flow = st.flow.index;
+        model_stage = si;
+      } else if (s.aggregation) {
+        model->set_kernel_scale(s.aggregation->scale);
+      }
       // a row per output; the segment ends early at an output where the granules have moved
       // away from the flow's inputs (not at the stage's end, where the next stage looks anyway)
       const pbm::PbmResult r = pbm::integrate(
@@ -701,7 +768,7 @@ int run_process(const Case& c, const RunOptions& opt) {
             const auto [now, sum] = granules(L, net.volume, yv, S.speed);
             timeline_row(t, si, sum, now);
             record(t, L, net.volume, yv);
-            return !(t < t_end * (1.0 - 1e-12) && moved(now, st.flow.in) > P.flow_tolerance);
+            return !(S.snapshot.empty() && t < seg_end * (1.0 - 1e-12) && moved(now, st.flow.in) > P.flow_tolerance);
           });
       const double seg_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       st.pbm_s += seg_s;
@@ -720,7 +787,7 @@ int run_process(const Case& c, const RunOptions& opt) {
       st.t = r.time.back();
       st.y = r.state.back();
       if (st.t >= t_end * (1.0 - 1e-12)) st.t = t_end;
-      save();
+      if (r.stopped || std::chrono::steady_clock::now() - last_save > std::chrono::seconds(10)) save();
       if (r.stopped) break;
     }
     if (!failure.empty() || stop_requested()) break;

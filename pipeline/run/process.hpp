@@ -18,8 +18,8 @@
 //! Outputs (docs/process.md): DIR/timeline.csv, beta0_by_flow.csv, pbm.h5 and summary.csv
 //! (the vessel's population over the whole run, as one well-mixed volume), flows/<k>-<stage>/
 //! (flow.h5, network.h5, maps), timeline.png and report.html. DIR/process_checkpoint.h5 is
-//! written after every population segment (at each stage boundary and each flow re-solve);
-//! `--restart DIR` continues from it to the same numbers.
+//! written after every flow solve, at every stage's end, when stopped and at most every 10 s
+//! of wall time otherwise; `--restart DIR` continues from it to the same numbers.
 
 #include <string>
 #include <vector>
@@ -40,6 +40,10 @@ struct StageSpec {
   std::string liquid_to = "all";
   double nucleus_solid = 0.0, nucleus_liquid = 0.0;  //!< [kg]
   bool aggregation = true, layering = true;          //!< of the mechanisms the case configures
+  //! A flow snapshot (hsgsim flow.h5, or VTK of another code, as `hsgsim compartments` reads
+  //! them; [compartments.fields] maps the names) that stands for the stage's flow instead of a
+  //! solve: its compartments carry the population through the stage (absolute path; "": solve).
+  std::string snapshot;
 };
 
 //! A flow property over the liquid/solid mass ratio: linear between rows, constant beyond.
@@ -54,6 +58,7 @@ struct ProcessSpec {
   double output_interval = 5.0;  //!< [s]
   bool d50 = false;              //!< the flow's diameter: d50 (else Sauter d32)
   bool warm_start = true;
+  bool extrapolate = true;       //!< beta0 between flows: carried along the growth (else held)
   WettingColumn restitution, specularity;
 };
 

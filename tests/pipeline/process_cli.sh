@@ -65,10 +65,16 @@ for k, fl in enumerate(flows, 1):
         na, nv, nb = n["network/alpha_s"][()], n["network/volume"][()], n["network/beta0"][()]
         nbm = (na * nv * nb).sum() / (na * nv).sum()
         worst["beta0"] = max(worst["beta0"], abs(fb / nbm - 1), abs(float(fl["mean_beta0_m2_5_s"]) / nbm - 1))
-        # 3. the flow's m_n is the granules' number-mean mass, and its diameter their Sauter mean
-        eff = f["case_effective"][()].decode()
-        mn = float(re.search(r"mean_mass = ([0-9.eE+-]+)", eff).group(1))
+        # 3. one material: the flow's beta0 field is Eq. 8.5 with m_n the flow's particle, the
+        #    granule of the Sauter diameter and the envelope density of beta0_by_flow
+        dm = float(fl["diameter_m"])
+        mn = rho * math.pi * dm ** 3 / 6
         worst["m_n"] = max(worst["m_n"], abs(mn / float(fl["mean_mass_kg"]) - 1))
+        th = f["fields/Theta"][()]
+        dense = a > 0.1
+        g0 = 1 / (1 - (a[dense] / 0.63) ** (1 / 3))  # Eq. 8.6, packing_limit 0.63
+        eq85 = 2e-5 * g0 * (3 * mn * th[dense] / rho) ** 0.5
+        worst["m_n"] = max(worst["m_n"], float(abs(b[dense] / eq85 - 1).max()))
 assert worst["inventory"] < 2e-8 and worst["beta0"] < 2e-8 and worst["m_n"] < 2e-8, worst  # the CSVs hold 9 digits
 # 4. the liquid added is the stages' rate x duration (2e-4 kg/s for 30 s)
 last = rows[-1]
@@ -94,6 +100,14 @@ else
   echo "note: --max-wall $limit s gave exit $rc (the run was too fast to stop mid-way); comparing a second run instead"
   cmp "$OUT/a/timeline.csv" "$OUT/b/timeline.csv" || fail "two identical runs differ"
 fi
+# a stage's flow from a snapshot (here the first run's own dry flow.h5, standing for another
+# code's): the same compartments, so the same dry stage; no torque
+sed "s|^mechanisms = \[\]|mechanisms = []\nsnapshot = \"$OUT/a/flows/01-dry_mixing/flow.h5\"|" "$small" > "$OUT/snap.toml"
+HSGSIM_PLOTS=off "$H" run "$OUT/snap.toml" --out "$OUT/s" -q || fail "a snapshot stage: exit $?"
+diff <(grep ',dry mixing,' "$OUT/a/timeline.csv" | cut -d, -f1-6,8-) <(grep ',dry mixing,' "$OUT/s/timeline.csv" | cut -d, -f1-6,8-) \
+  || fail "the snapshot's dry stage differs from the solved one"
+grep ',dry mixing,' "$OUT/s/timeline.csv" | head -1 | cut -d, -f7 | grep -q nan || fail "a snapshot stage should have no torque"
+echo "snapshot stage: the dry stage from the snapshot equals the solved one"
 # bad inputs: exit 2 naming the key and what is allowed, no output directory
 bad() {  # bad FRAGMENT SED-EXPRESSION
   sed "$2" "$small" > "$OUT/bad.toml"
@@ -109,5 +123,6 @@ bad "unknown mechanism 'breakage'" 's/^mechanisms = \[\]/mechanisms = ["breakage
 bad "pbm.time" 's/^\[pbm.aggregation\]/[pbm.time]\nend = "1 min"\n\n[pbm.aggregation]/'
 bad "one value per row" 's/^restitution        = \[0.9, 0.8, 0.65, 0.5\]/restitution = [0.9, 0.8]/'
 bad "process.stages[1].name" 's/^name        = "liquid addition"/name = "a\/b"/'
+bad "no such file" 's/^mechanisms = \[\]/mechanisms = []\nsnapshot = "nowhere.vtu"/'
 expect 2 "process checkpoint" -- "$H" run "$small" --out "$OUT/c" -q --restart "$OUT/a/flows"
 echo "process_cli: ok ($ms ms for the staged run)"
