@@ -205,7 +205,7 @@ int main(int argc, char** argv) {
       if (check->parsed()) {
         if (!has_cfd && !has_pbm && !c.has("compartments"))
           throw InputError(fmt::format("{}: the case has none of [cfd], [compartments], [pbm]; nothing to check", c.source()));
-        check_case(c, sets, true, true);
+        check_case(c, true, true);
         if (!opt.quiet) std::printf("%s: ok\n", c.source().c_str());
         return 0;
       }
@@ -213,17 +213,17 @@ int main(int argc, char** argv) {
       if (cfd->parsed()) {
         opt.command = "cfd";
         if (!has_cfd) throw InputError(fmt::format("{}: hsgsim cfd needs a [cfd] table (cfd.scene = ...)", c.source()));
-        check_case(c, sets, true, false);
+        check_case(c, true, false);
       } else if (pbm->parsed()) {
         opt.command = "pbm";
         if (!has_pbm) throw InputError(fmt::format("{}: hsgsim pbm needs a [pbm] table", c.source()));
-        check_case(c, sets, false, true);
+        check_case(c, false, true);
       } else {
         opt.command = "run";
         if (!has_cfd && !has_pbm) throw InputError(fmt::format("{}: the case has neither [cfd] nor [pbm]; nothing to run", c.source()));
         if (!opt.restart_dir.empty() && !has_cfd)
           throw InputError(fmt::format("--restart {}: the case {} has no [cfd] flow to continue", opt.restart_dir, c.source()));
-        check_case(c, sets, true, true);
+        check_case(c, true, true);
       }
       // 2. the output directory, then the work
       opt.out_dir = out_dir;

@@ -47,6 +47,9 @@ struct CfdSetup {
 //! it, with what is allowed.
 [[nodiscard]] CfdSetup cfd_setup(const Case& c);
 
+//! The scenes of the name table (cfd_case.cpp), in its order: cfd.scene's choices.
+[[nodiscard]] std::vector<std::string> scene_names();
+
 //! The keys that define the flow a transient run computes, for checking a restart: the
 //! material (but material.liquid_density and material.porosity, which only the population
 //! balance reads), the gas, models, friction, walls and mesh, the scene and its own table,

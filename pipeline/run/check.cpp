@@ -11,7 +11,7 @@ namespace hsgsim::pipeline {
 
 bool is_chain(const Case& c) { return c.has("cfd") && c.has("compartments") && c.has("pbm"); }
 
-void check_case(const Case& c, const std::vector<std::string>& sets, bool want_cfd, bool want_pbm) {
+void check_case(const Case& c, bool want_cfd, bool want_pbm) {
   const bool has_cfd = c.has("cfd"), has_pbm = c.has("pbm");
   if (c.has("process")) (void)process_setup(c);  // first: it names what a process replaces
   // beta0's one owner: a setting given in [beta0] and as a module key is refused before any work

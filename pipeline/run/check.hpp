@@ -12,7 +12,7 @@
 namespace hsgsim::pipeline {
 
 [[nodiscard]] bool is_chain(const Case& c);
-//! Throws InputError naming the problem. `sets` are the overrides the case was read with.
-void check_case(const Case& c, const std::vector<std::string>& sets, bool want_cfd, bool want_pbm);
+//! Throws InputError naming the problem (the case as read, its --set overrides applied).
+void check_case(const Case& c, bool want_cfd, bool want_pbm);
 
 }  // namespace hsgsim::pipeline

@@ -466,7 +466,8 @@ int run_process(const Case& c, const RunOptions& opt) {
   std::vector<std::string> pbm_sets;
   if (c.has("pbm.aggregation") && c.string("pbm.aggregation.kernel") == "eke" && !c.has("pbm.aggregation.rate"))
     pbm_sets.emplace_back("pbm.aggregation.rate=1e-12");  // a placeholder for the single compartment of the setup; replaced below
-  const Case pc = pbm_sets.empty() ? c : Case::from_string(c.text(), c.source(), pbm_sets);
+  // (the case as it runs, --set applied: its effective text, not the file's)
+  const Case pc = pbm_sets.empty() ? c : Case::from_string(c.effective_text(), c.source(), pbm_sets);
   const PbmSetup base = pbm_setup(pc);
   const pbm::PbmSpec& B = base.spec;
   const pbm::Grid grid = pbm::make_grid(B);
@@ -564,7 +565,7 @@ int run_process(const Case& c, const RunOptions& opt) {
     f.stage = si;
     f.snapshot = !S.snapshot.empty();
     if (f.snapshot) sets.resize(3);  // a snapshot's compartments read the granules' material only
-    const Case fc = Case::from_string(c.text(), c.source(), sets);
+    const Case fc = Case::from_string(c.effective_text(), c.source(), sets);  // the case as it runs (--set applied), and the granules
     RunOptions fo = opt;
     fo.out_dir = (dir / f.dir).string();
     fo.quiet = true;

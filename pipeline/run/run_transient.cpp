@@ -368,7 +368,6 @@ int run_transient_case(const Case& c, CfdSetup& setup, const RunOptions& opt) {
   }
   if (!opt.quiet) {
     const double s = wall_s;
-    const auto& r = prog.history.back();
     std::printf("hsgsim: %s at t = %.5g s after %ld steps (%.1f s wall, %.2f us/cell/step); torque %.6g N m (mean of the last %.3g s)\n",
                 end == cfd::TransientEnd::steady ? "steady" : "end time, NOT steady", prog.flow.time, prog.flow.step, s,
                 prog.flow.step > 0 ? 1e6 * s / (static_cast<double>(prog.flow.step) * g.cells()) : 0.0, tq / k, setup.control.steady_window);

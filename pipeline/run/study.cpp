@@ -74,7 +74,7 @@ int run_study(const StudyOptions& s, const RunOptions& opt) {
     r.sets = s.sets;
     r.sets.push_back(lad.key + "=" + v);
     const Case c = Case::from_string(base.text(), base.source(), r.sets);
-    check_case(c, r.sets, true, true);
+    check_case(c, true, true);
     const double x = count ? static_cast<double>(c.integer(lad.key)) : spec->type == KeyType::real ? c.real(lad.key) : c.quantity(lad.key);
     if (!(x > 0.0)) throw InputError(fmt::format("--ladder {}: {} = {:g}; allowed: > 0", lad.key, lad.key, x));
     r.si = count ? fmt::format("{}", c.integer(lad.key)) : fmt::format("{:.9g}", x);

@@ -110,7 +110,7 @@ int run_sweep(const SweepOptions& s, const RunOptions& opt) {
     for (std::size_t v = 0; v < vary.size(); ++v) k.sets.push_back(vary[v].key + "=" + vary[v].values[idx[v]]);
     const Case c = Case::from_string(base.text(), base.source(), k.sets);
     if (s.only_cfd && !c.has("cfd")) throw InputError(fmt::format("{}: --only cfd needs a [cfd] table", c.source()));
-    check_case(c, k.sets, true, !s.only_cfd);
+    check_case(c, true, !s.only_cfd);
     for (std::size_t v = 0; v < vary.size(); ++v) {
       const std::string& key = vary[v].key;
       switch (find_key(key)->type) {

@@ -89,7 +89,7 @@ print(f"process: {len(flows)} flows; inventory {worst['inventory']:.1e}, beta0 {
       f"d50 {1e3 * float(rows[0]['d50_m']):.4g} -> {1e3 * float(last['d50_m']):.4g} mm")
 PY
 # a run stopped by the wall-clock limit, continued with --restart: the same timeline
-limit=$(( ms * 45 / 100000 + 1 ))
+limit=$(( ms * 30 / 100000 + 1 ))  # the first run draws its plots too
 HSGSIM_PLOTS=off "$H" run "$small" --out "$OUT/b" -q --max-wall "$limit"; rc=$?
 if [[ $rc -eq 130 && -s $OUT/b/process_checkpoint.h5 ]]; then
   HSGSIM_PLOTS=off "$H" run "$small" --out "$OUT/b" -q --restart "$OUT/b" || fail "--restart: exit $?"
@@ -108,6 +108,16 @@ diff <(grep ',dry mixing,' "$OUT/a/timeline.csv" | cut -d, -f1-6,8-) <(grep ',dr
   || fail "the snapshot's dry stage differs from the solved one"
 grep ',dry mixing,' "$OUT/s/timeline.csv" | head -1 | cut -d, -f7 | grep -q nan || fail "a snapshot stage should have no torque"
 echo "snapshot stage: the dry stage from the snapshot equals the solved one"
+# --set reaches the flows and the population: a coarser mesh and a looser PBM tolerance
+HSGSIM_PLOTS=off "$H" run "$small" --out "$OUT/set" -q --set cfd.mesh.cells_z=16 --set pbm.solver.rtol=1e-4 || fail "--set: exit $?"
+/usr/bin/python3 - "$OUT/set" <<'PY' || fail "--set did not reach the flow or the population"
+import sys, h5py
+d = sys.argv[1]
+with h5py.File(d + "/flows/01-dry_mixing/flow.h5", "r") as f:
+    assert f["mesh/cell_volume"].shape[0] == 8 * 16, f["mesh/cell_volume"].shape
+with h5py.File(d + "/pbm.h5", "r") as p:
+    assert "rtol = 0.0001" in p["case_effective"][()].decode()
+PY
 # bad inputs: exit 2 naming the key and what is allowed, no output directory
 bad() {  # bad FRAGMENT SED-EXPRESSION
   sed "$2" "$small" > "$OUT/bad.toml"
