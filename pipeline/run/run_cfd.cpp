@@ -123,6 +123,138 @@ int run_inclined_plane(const Case& c, const CfdSetup& setup, const RunOptions& o
   return 0;
 }
 
+// The steady Couette cell (1D): profiles.csv, flow.h5, flow.vtu, history.csv, profiles.png.
+int run_couette(const Case& c, const CfdSetup& setup, const RunOptions& opt) {
+  const cfd::Closures& cl = *setup.closures;
+  const std::filesystem::path dir(opt.out_dir);
+  const auto t0 = std::chrono::steady_clock::now();
+  cfd::CouetteSpec s = setup.couette;
+  s.newton.stop = [] { return stop_requested(); };  // Ctrl-C / --max-wall between Newton iterations
+  const bool annular = s.geometry == cfd::CouetteGeometry::annular;
+  cfd::CouetteResult r;
+  try {
+    r = cfd::solve_couette(s, cl);
+  } catch (const cfd::CouetteFailure& f) {
+    if (stop_requested()) return stopped("steady Couette solve", opt);
+    const cfd::CouetteResult& last = f.last_state();
+    std::string hint;
+    if (cl.algebraic_temperature())
+      hint = "\nhsgsim: hint: with temperature = \"algebraic\" the local-equilibrium ratio tau/p hardly depends on alpha "
+             "(for gidaspow it stays within 0.28..0.34), while an annulus needs it to vary as 1/r^2: there may be no steady "
+             "profile. temperature = \"transport\" (conduction) has one.";
+    try {
+      const cfd::FlowField ff = cfd::couette_flow_field(s, last, cl);
+      write_atomically((dir / "flow.failed.h5").string(), [&](const std::string& p) { write_flow_h5(p, ff, c.text(), c.effective_text(), std::string("failed: ") + f.what()); });
+    } catch (const std::exception&) {
+      // a non-finite last state cannot be a FlowField; the CSV below still shows it
+    }
+    write_text_atomically(dir / "profiles.failed.csv", profiles_csv(s, last));
+    std::fprintf(stderr, "hsgsim: numerical failure: %s%s\nhsgsim: the last state is in %s\n", f.what(), hint.c_str(),
+                 (dir / "profiles.failed.csv").c_str());
+    return 3;
+  } catch (const std::invalid_argument& e) {
+    throw InputError(fmt::format("{}: {}", c.source(), e.what()));
+  }
+  if (stop_requested()) return stopped("steady Couette solve", opt);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const std::string warning = packing_warning(r, cl, annular);
+  if (!warning.empty()) std::fprintf(stderr, "hsgsim: warning: %s\n", warning.c_str());
+  const cfd::FlowField ff = cfd::couette_flow_field(s, r, cl);
+  if (opt.flow_out) {
+    opt.flow_out->field = ff;
+    opt.flow_out->torque = r.torque;
+    opt.flow_out->steady = true;
+    opt.flow_out->wall_s = ms * 1e-3;
+  }
+  const std::string status = warning.empty() ? "complete" : "complete; warning: " + warning;
+  write_atomically((dir / "flow.h5").string(), [&](const std::string& p) { write_flow_h5(p, ff, c.text(), c.effective_text(), status); });
+  write_atomically((dir / "flow.vtu").string(), [&](const std::string& p) { write_flow_vtu(p, ff, annular); });
+  write_text_atomically(dir / "profiles.csv", profiles_csv(s, r));
+  const auto& P = r.profile;
+  write_text_atomically(dir / "history.csv",
+             fmt::format("time_s,theta_m2_s2,p_s_Pa,tau_Pa,torque_N_m,mean_alpha_s,slip_fraction,regularised_cells\n"
+                         "0,{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{}\n",
+                         vmean(P.theta, P.volume), vmean(P.p, P.volume), r.wall_stress_moving, r.torque, r.mean_alpha,
+                         r.slip_fraction, r.regularised_cells));
+  run_plot("plot_profiles.py", {(dir / "profiles.csv").string()}, {(dir / "profiles.png").string()}, opt.quiet);
+  if (!opt.quiet) {
+    std::printf("hsgsim: %s Couette, %d cells: torque %.6g %s, wall stress %.6g Pa, mean alpha %.4f (%.4f .. %.4f)\n",
+                annular ? "annular" : "plane", s.cells, r.torque, annular ? "N m per m of height" : "Pa (wall shear stress)",
+                r.wall_stress_moving, r.mean_alpha, *std::min_element(P.alpha.begin(), P.alpha.end()),
+                *std::max_element(P.alpha.begin(), P.alpha.end()));
+    std::printf("hsgsim: %d Newton iterations, %d continuation steps, %.1f ms; outputs in %s (flow.h5, flow.vtu, history.csv, profiles.csv, profiles.png)\n",
+                r.newton.iterations, r.continuation_steps, ms, opt.out_dir.c_str());
+    if (const auto m = ff.attributes.find("continuum_monitor"); m != ff.attributes.end())
+      std::printf("hsgsim: continuum monitor: %s\n", m->second.c_str());
+    if (r.regularised_cells > 0 && warning.empty())
+      std::printf("hsgsim: note: %d cells lie in the regularisation band below packing_limit (field 'regularised')\n", r.regularised_cells);
+  }
+  return 0;
+}
+
+// Haff's homogeneous cooling: history.csv, flow.h5 and flow.vtu of the last state.
+int run_cooling(const Case& c, const CfdSetup& setup, const RunOptions& opt) {
+  const cfd::Closures& cl = *setup.closures;
+  const std::filesystem::path dir(opt.out_dir);
+  cfd::CoolingHistory h;
+  try {
+    h = cfd::homogeneous_cooling(setup.cooling, cl);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(fmt::format("{}: {}", c.source(), e.what()));
+  }
+  if (stop_requested()) return stopped("homogeneous cooling", opt);
+  std::string t = "time_s,theta_m2_s2,theta_haff_m2_s2,p_s_Pa\n";
+  for (std::size_t i = 0; i < h.time.size(); ++i)
+    t += fmt::format("{:.9g},{:.9g},{:.9g},{:.9g}\n", h.time[i], h.theta[i], h.theta_haff[i], h.pressure[i]);
+  write_text_atomically(dir / "history.csv", t);
+  const cfd::LocalState last = cl.at(setup.cooling.alpha, h.theta.back(), 0.0);
+  const cfd::FlowField ff = cfd::uniform_flow_field("homogeneous_cooling", last, h.time.back(), cl, setup.psi, setup.mean_mass);
+  if (opt.flow_out) opt.flow_out->field = ff;
+  write_atomically((dir / "flow.h5").string(), [&](const std::string& p) { write_flow_h5(p, ff, c.text(), c.effective_text(), "complete"); });
+  write_atomically((dir / "flow.vtu").string(), [&](const std::string& p) { write_flow_vtu(p, ff, false); });
+  if (!opt.quiet)
+    std::printf("hsgsim: homogeneous cooling: Theta %.4g -> %.4g m2/s2 in %.4g s (Haff: %.4g, tau = %.5g s); outputs in %s\n",
+                h.theta.front(), h.theta.back(), h.time.back(), h.theta_haff.back(), h.tau, opt.out_dir.c_str());
+  return 0;
+}
+
+// Simple shear at local equilibrium: history.csv, flow.h5 and flow.vtu.
+int run_simple_shear(const Case& c, const CfdSetup& setup, const RunOptions& opt) {
+  const cfd::Closures& cl = *setup.closures;
+  const std::filesystem::path dir(opt.out_dir);
+  cfd::LocalState st;
+  try {
+    st = cfd::simple_shear(setup.shear, cl);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(fmt::format("{}: {}", c.source(), e.what()));
+  }
+  if (stop_requested()) return stopped("simple-shear solve", opt);
+  const cfd::FlowField ff = cfd::uniform_flow_field("simple_shear", st, 0.0, cl, setup.psi, setup.mean_mass);
+  if (opt.flow_out) {
+    opt.flow_out->field = ff;
+    opt.flow_out->steady = true;
+  }
+  write_atomically((dir / "flow.h5").string(), [&](const std::string& p) { write_flow_h5(p, ff, c.text(), c.effective_text(), "complete"); });
+  write_atomically((dir / "flow.vtu").string(), [&](const std::string& p) { write_flow_vtu(p, ff, false); });
+  write_text_atomically(dir / "history.csv",
+             fmt::format("time_s,theta_m2_s2,p_s_Pa,tau_Pa,mu_kin_Pa_s,mu_col_Pa_s,mu_fr_Pa_s,I\n0,{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n",
+                         st.theta, st.pressure(), st.tau(), st.mu_kinetic, st.mu_collisional, st.mu_friction,
+                         ff.scalars.at("inertial_number")[0]));
+  if (!opt.quiet)
+    std::printf("hsgsim: simple shear at alpha %.4g, %.4g 1/s: Theta %.6g m2/s2, p %.6g Pa, tau %.6g Pa (tau/p %.5f); outputs in %s\n",
+                st.alpha, st.shear, st.theta, st.pressure(), st.tau(), st.tau() / st.pressure(), opt.out_dir.c_str());
+  return 0;
+}
+
+// The steady scenes by name (the transient ones run in run_transient.cpp); the same names as
+// cfd_case.cpp's table; every scene there that is not always transient needs a row here.
+struct SceneRunner {
+  const char* name;
+  int (*run)(const Case&, const CfdSetup&, const RunOptions&);
+};
+const SceneRunner kRunners[] = {
+    {"couette", run_couette}, {"homogeneous_cooling", run_cooling}, {"inclined_plane", run_inclined_plane}, {"simple_shear", run_simple_shear}};
+
 }  // namespace
 
 int run_cfd_case(const Case& c, const RunOptions& opt) {
@@ -150,123 +282,11 @@ int run_cfd_case(const Case& c, const RunOptions& opt) {
                  mc.radial.c_str(), v.c_str(), mc.conductivity.c_str(), r.c_str(), mc.solids_pressure_gradient.c_str(),
                  mc.mean_free_path_length > 0.0 ? fmt::format("limited by L = {:g} m", mc.mean_free_path_length).c_str() : "unbounded");
   }
-  const auto t0 = std::chrono::steady_clock::now();
   if (setup.transient) return run_transient_case(c, setup, opt);
   if (!opt.restart_dir.empty()) throw InputError(fmt::format("--restart: scene {} is not transient; it has no checkpoints", setup.scene));
-
-  if (setup.scene == "couette") {
-    cfd::CouetteSpec s = setup.couette;
-    s.newton.stop = [] { return stop_requested(); };  // Ctrl-C / --max-wall between Newton iterations
-    const bool annular = s.geometry == cfd::CouetteGeometry::annular;
-    cfd::CouetteResult r;
-    try {
-      r = cfd::solve_couette(s, cl);
-    } catch (const cfd::CouetteFailure& f) {
-      if (stop_requested()) return stopped("steady Couette solve", opt);
-      const cfd::CouetteResult& last = f.last_state();
-      std::string hint;
-      if (cl.algebraic_temperature())
-        hint = "\nhsgsim: hint: with temperature = \"algebraic\" the local-equilibrium ratio tau/p hardly depends on alpha "
-               "(for gidaspow it stays within 0.28..0.34), while an annulus needs it to vary as 1/r^2: there may be no steady "
-               "profile. temperature = \"transport\" (conduction) has one.";
-      try {
-        const cfd::FlowField ff = cfd::couette_flow_field(s, last, cl);
-        write_atomically((dir / "flow.failed.h5").string(), [&](const std::string& p) { write_flow_h5(p, ff, c.text(), c.effective_text(), std::string("failed: ") + f.what()); });
-      } catch (const std::exception&) {
-        // a non-finite last state cannot be a FlowField; the CSV below still shows it
-      }
-      write_text_atomically(dir / "profiles.failed.csv", profiles_csv(s, last));
-      std::fprintf(stderr, "hsgsim: numerical failure: %s%s\nhsgsim: the last state is in %s\n", f.what(), hint.c_str(),
-                   (dir / "profiles.failed.csv").c_str());
-      return 3;
-    } catch (const std::invalid_argument& e) {
-      throw InputError(fmt::format("{}: {}", c.source(), e.what()));
-    }
-    if (stop_requested()) return stopped("steady Couette solve", opt);
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    const std::string warning = packing_warning(r, cl, annular);
-    if (!warning.empty()) std::fprintf(stderr, "hsgsim: warning: %s\n", warning.c_str());
-    const cfd::FlowField ff = cfd::couette_flow_field(s, r, cl);
-    if (opt.flow_out) {
-      opt.flow_out->field = ff;
-      opt.flow_out->torque = r.torque;
-      opt.flow_out->steady = true;
-      opt.flow_out->wall_s = ms * 1e-3;
-    }
-    const std::string status = warning.empty() ? "complete" : "complete; warning: " + warning;
-    write_atomically((dir / "flow.h5").string(), [&](const std::string& p) { write_flow_h5(p, ff, c.text(), c.effective_text(), status); });
-    write_atomically((dir / "flow.vtu").string(), [&](const std::string& p) { write_flow_vtu(p, ff, annular); });
-    write_text_atomically(dir / "profiles.csv", profiles_csv(s, r));
-    const auto& P = r.profile;
-    write_text_atomically(dir / "history.csv",
-               fmt::format("time_s,theta_m2_s2,p_s_Pa,tau_Pa,torque_N_m,mean_alpha_s,slip_fraction,regularised_cells\n"
-                           "0,{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{}\n",
-                           vmean(P.theta, P.volume), vmean(P.p, P.volume), r.wall_stress_moving, r.torque, r.mean_alpha,
-                           r.slip_fraction, r.regularised_cells));
-    run_plot("plot_profiles.py", {(dir / "profiles.csv").string()}, {(dir / "profiles.png").string()}, opt.quiet);
-    if (!opt.quiet) {
-      std::printf("hsgsim: %s Couette, %d cells: torque %.6g %s, wall stress %.6g Pa, mean alpha %.4f (%.4f .. %.4f)\n",
-                  annular ? "annular" : "plane", s.cells, r.torque, annular ? "N m per m of height" : "Pa (wall shear stress)",
-                  r.wall_stress_moving, r.mean_alpha, *std::min_element(P.alpha.begin(), P.alpha.end()),
-                  *std::max_element(P.alpha.begin(), P.alpha.end()));
-      std::printf("hsgsim: %d Newton iterations, %d continuation steps, %.1f ms; outputs in %s (flow.h5, flow.vtu, history.csv, profiles.csv, profiles.png)\n",
-                  r.newton.iterations, r.continuation_steps, ms, opt.out_dir.c_str());
-      if (const auto m = ff.attributes.find("continuum_monitor"); m != ff.attributes.end())
-        std::printf("hsgsim: continuum monitor: %s\n", m->second.c_str());
-      if (r.regularised_cells > 0 && warning.empty())
-        std::printf("hsgsim: note: %d cells lie in the regularisation band below packing_limit (field 'regularised')\n", r.regularised_cells);
-    }
-    return 0;
-  }
-
-  if (setup.scene == "inclined_plane") return run_inclined_plane(c, setup, opt);
-
-  if (setup.scene == "homogeneous_cooling") {
-    cfd::CoolingHistory h;
-    try {
-      h = cfd::homogeneous_cooling(setup.cooling, cl);
-    } catch (const std::invalid_argument& e) {
-      throw InputError(fmt::format("{}: {}", c.source(), e.what()));
-    }
-    if (stop_requested()) return stopped("homogeneous cooling", opt);
-    std::string t = "time_s,theta_m2_s2,theta_haff_m2_s2,p_s_Pa\n";
-    for (std::size_t i = 0; i < h.time.size(); ++i)
-      t += fmt::format("{:.9g},{:.9g},{:.9g},{:.9g}\n", h.time[i], h.theta[i], h.theta_haff[i], h.pressure[i]);
-    write_text_atomically(dir / "history.csv", t);
-    const cfd::LocalState last = cl.at(setup.cooling.alpha, h.theta.back(), 0.0);
-    const cfd::FlowField ff = cfd::uniform_flow_field("homogeneous_cooling", last, h.time.back(), cl, setup.psi, setup.mean_mass);
-    if (opt.flow_out) opt.flow_out->field = ff;
-    write_atomically((dir / "flow.h5").string(), [&](const std::string& p) { write_flow_h5(p, ff, c.text(), c.effective_text(), "complete"); });
-    write_atomically((dir / "flow.vtu").string(), [&](const std::string& p) { write_flow_vtu(p, ff, false); });
-    if (!opt.quiet)
-      std::printf("hsgsim: homogeneous cooling: Theta %.4g -> %.4g m2/s2 in %.4g s (Haff: %.4g, tau = %.5g s); outputs in %s\n",
-                  h.theta.front(), h.theta.back(), h.time.back(), h.theta_haff.back(), h.tau, opt.out_dir.c_str());
-    return 0;
-  }
-
-  // simple shear
-  cfd::LocalState st;
-  try {
-    st = cfd::simple_shear(setup.shear, cl);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(fmt::format("{}: {}", c.source(), e.what()));
-  }
-  if (stop_requested()) return stopped("simple-shear solve", opt);
-  const cfd::FlowField ff = cfd::uniform_flow_field("simple_shear", st, 0.0, cl, setup.psi, setup.mean_mass);
-  if (opt.flow_out) {
-    opt.flow_out->field = ff;
-    opt.flow_out->steady = true;
-  }
-  write_atomically((dir / "flow.h5").string(), [&](const std::string& p) { write_flow_h5(p, ff, c.text(), c.effective_text(), "complete"); });
-  write_atomically((dir / "flow.vtu").string(), [&](const std::string& p) { write_flow_vtu(p, ff, false); });
-  write_text_atomically(dir / "history.csv",
-             fmt::format("time_s,theta_m2_s2,p_s_Pa,tau_Pa,mu_kin_Pa_s,mu_col_Pa_s,mu_fr_Pa_s,I\n0,{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n",
-                         st.theta, st.pressure(), st.tau(), st.mu_kinetic, st.mu_collisional, st.mu_friction,
-                         ff.scalars.at("inertial_number")[0]));
-  if (!opt.quiet)
-    std::printf("hsgsim: simple shear at alpha %.4g, %.4g 1/s: Theta %.6g m2/s2, p %.6g Pa, tau %.6g Pa (tau/p %.5f); outputs in %s\n",
-                st.alpha, st.shear, st.theta, st.pressure(), st.tau(), st.tau() / st.pressure(), opt.out_dir.c_str());
-  return 0;
+  for (const auto& r : kRunners)
+    if (setup.scene == r.name) return r.run(c, setup, opt);
+  throw std::logic_error("scene '" + setup.scene + "' has no runner in run_cfd.cpp");
 }
 
 }  // namespace hsgsim::pipeline

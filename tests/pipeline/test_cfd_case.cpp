@@ -12,6 +12,7 @@
 #include "helpers.hpp"
 
 #include "pipeline/case/case.hpp"
+#include "pipeline/case/schema.hpp"
 #include "pipeline/run/cfd_case.hpp"
 #include "pipeline/run/run_cfd.hpp"
 #include "pipeline/run/stop.hpp"
@@ -241,4 +242,12 @@ TEST(CfdCase, AStopDuringASteadySceneWritesNothing) {
     EXPECT_EQ(run_cfd_case(Case::from_string(text, "cell.toml"), opt), 0) << text;
     EXPECT_TRUE(std::filesystem::exists(dir / "flow.h5")) << text;
   }
+}
+
+// The scene name table of cfd_case.cpp is the schema's list of cfd.scene choices: a scene
+// added to one and not the other is caught here, not by a user.
+TEST(CfdCase, SceneTableIsTheSchemasChoices) {
+  const hsgsim::pipeline::KeySpec* k = hsgsim::pipeline::find_key("cfd.scene");
+  ASSERT_NE(k, nullptr);
+  EXPECT_EQ(hsgsim::pipeline::scene_names(), k->choices);
 }
