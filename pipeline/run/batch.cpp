@@ -147,9 +147,10 @@ CaseOutputs read_case_outputs(const std::string& dir_text) {
     }
   }
   r.d50_end = get(last_row(dir / "summary.csv"), "d50_m");
-  if (const auto t = last_row(dir / "timeline.csv"); !t.empty()) {  // a process: the last flow's torque and beta0
+  if (const auto t = last_row(dir / "timeline.csv"); !t.empty()) {  // a process: the last flow's torque, beta0 and Theta
     r.torque = get(t, "torque_N_m");
     r.mean_beta0 = get(t, "mean_beta0_m2_5_s");
+    r.mean_theta = get(last_row(dir / "beta0_by_flow.csv"), "mean_theta_m2_s2");
   }
   return r;
 }

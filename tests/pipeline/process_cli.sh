@@ -118,6 +118,18 @@ with h5py.File(d + "/flows/01-dry_mixing/flow.h5", "r") as f:
 with h5py.File(d + "/pbm.h5", "r") as p:
     assert "rtol = 0.0001" in p["case_effective"][()].decode()
 PY
+# a sweep of processes, serial and under mpirun with 2 ranks: the same table
+HSGSIM_PLOTS=off "$H" sweep "$small" -q -j 2 --out "$OUT/sw" --vary 'cfd.disc_impeller.speed="600 rpm","800 rpm"' || fail "sweep of a process: exit $?"
+awk -F, 'NR > 1 && ($3 != "complete" || $4 == "" || $6 == "" || $8 == "") { exit 1 }' "$OUT/sw/sweep.csv" || fail "sweep.csv of a process: $(cat "$OUT/sw/sweep.csv")"
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+if command -v mpirun >/dev/null && timeout 60 mpirun -np 2 /bin/true >/dev/null 2>&1; then
+  HSGSIM_PLOTS=off timeout 300 mpirun -np 2 "$H" sweep "$small" -q --out "$OUT/swm" --vary 'cfd.disc_impeller.speed="600 rpm","800 rpm"' \
+    || fail "mpirun -np 2 hsgsim sweep of a process: exit $?"
+  diff <(cut -d, -f1-8 "$OUT/sw/sweep.csv") <(cut -d, -f1-8 "$OUT/swm/sweep.csv") || fail "the MPI sweep of processes differs from the serial one"
+  echo "sweep: serial and 2 MPI ranks give the same table"
+else
+  echo "note: mpirun cannot start 2 processes here; the MPI sweep of processes is skipped"
+fi
 # bad inputs: exit 2 naming the key and what is allowed, no output directory
 bad() {  # bad FRAGMENT SED-EXPRESSION
   sed "$2" "$small" > "$OUT/bad.toml"
