@@ -201,186 +201,177 @@ void set_alpha(Derived& y, double m) { y.alpha = m; }
 
 // couette: the reference state of the scene's own keys, and the keys that set it
 void reference_couette(const CfdSetup& s, Derived& x, std::vector<Suspect>& suspects) {
-    const cfd::CouetteSpec& k = s.couette;
-    x.alpha = k.normal_stress ? 0.5 : k.mean_alpha;
-    x.speed = k.speed;
-    if (k.geometry == cfd::CouetteGeometry::annular) {
-      x.domain = Domain::annulus;
-      x.a = k.inner_radius;
-      x.b = k.outer_radius;
-      x.outer_rotates = k.outer_rotates;
-      suspects.push_back({"cfd.couette.speed", 10.0, set_speed});
-      // a radius of the default gap from the other one (the default radius may not fit it)
-      const double gap = dflt("cfd.couette.outer_radius", 0.07) - dflt("cfd.couette.inner_radius", 0.05);
-      suspects.push_back({"cfd.couette.inner_radius", gap, [](Derived& y, double g) { y.a = std::max(y.b - g, 0.5 * y.b); }});
-      suspects.push_back({"cfd.couette.outer_radius", gap, [](Derived& y, double g) { y.b = y.a + g; }});
-    } else {
-      x.domain = Domain::plane;
-      x.b = k.gap;
-      suspects.push_back({"cfd.couette.wall_speed", 1.0, set_speed});
-      suspects.push_back({"cfd.couette.gap", dflt("cfd.couette.gap", 0.02), set_b});
-    }
-    if (s.transient) x.theta0 = s.theta0;
-    suspects.push_back({"cfd.couette.mean_alpha", dflt("cfd.couette.mean_alpha", 0.5), set_alpha});
+  const cfd::CouetteSpec& k = s.couette;
+  x.alpha = k.normal_stress ? 0.5 : k.mean_alpha;
+  x.speed = k.speed;
+  if (k.geometry == cfd::CouetteGeometry::annular) {
+    x.domain = Domain::annulus;
+    x.a = k.inner_radius;
+    x.b = k.outer_radius;
+    x.outer_rotates = k.outer_rotates;
+    suspects.push_back({"cfd.couette.speed", 10.0, set_speed});
+    // a radius of the default gap from the other one (the default radius may not fit it)
+    const double gap = dflt("cfd.couette.outer_radius", 0.07) - dflt("cfd.couette.inner_radius", 0.05);
+    suspects.push_back({"cfd.couette.inner_radius", gap, [](Derived& y, double g) { y.a = std::max(y.b - g, 0.5 * y.b); }});
+    suspects.push_back({"cfd.couette.outer_radius", gap, [](Derived& y, double g) { y.b = y.a + g; }});
+  } else {
+    x.domain = Domain::plane;
+    x.b = k.gap;
+    suspects.push_back({"cfd.couette.wall_speed", 1.0, set_speed});
+    suspects.push_back({"cfd.couette.gap", dflt("cfd.couette.gap", 0.02), set_b});
+  }
+  if (s.transient) x.theta0 = s.theta0;
+  suspects.push_back({"cfd.couette.mean_alpha", dflt("cfd.couette.mean_alpha", 0.5), set_alpha});
 }
 
 // disc_impeller: the reference state of the scene's own keys, and the keys that set it
 void reference_disc_impeller(const CfdSetup& s, Derived& x, std::vector<Suspect>& suspects) {
-    const cfd::DiscImpellerSpec& d = s.disc;
-    x.domain = Domain::vessel;
-    x.alpha = d.bed_alpha;
-    x.a = 0.5 * d.vessel_diameter;
-    x.b = d.vessel_height;
-    x.speed = d.angular_speed;
-    x.theta0 = s.theta0;
-    suspects.push_back({"cfd.disc_impeller.speed", dflt("cfd.disc_impeller.speed", 80.0), set_speed});
-    suspects.push_back({"cfd.disc_impeller.vessel_diameter", 0.5 * dflt("cfd.disc_impeller.vessel_diameter", 0.072), set_a});
-    suspects.push_back({"cfd.disc_impeller.vessel_height", dflt("cfd.disc_impeller.vessel_height", 0.06), set_b});
-    suspects.push_back({"cfd.disc_impeller.bed_alpha", dflt("cfd.disc_impeller.bed_alpha", 0.58), set_alpha});
+  const cfd::DiscImpellerSpec& d = s.disc;
+  x.domain = Domain::vessel;
+  x.alpha = d.bed_alpha;
+  x.a = 0.5 * d.vessel_diameter;
+  x.b = d.vessel_height;
+  x.speed = d.angular_speed;
+  x.theta0 = s.theta0;
+  suspects.push_back({"cfd.disc_impeller.speed", dflt("cfd.disc_impeller.speed", 80.0), set_speed});
+  suspects.push_back({"cfd.disc_impeller.vessel_diameter", 0.5 * dflt("cfd.disc_impeller.vessel_diameter", 0.072), set_a});
+  suspects.push_back({"cfd.disc_impeller.vessel_height", dflt("cfd.disc_impeller.vessel_height", 0.06), set_b});
+  suspects.push_back({"cfd.disc_impeller.bed_alpha", dflt("cfd.disc_impeller.bed_alpha", 0.58), set_alpha});
 }
 
 // homogeneous_cooling: the reference state of the scene's own keys, and the keys that set it
 void reference_homogeneous_cooling(const CfdSetup& s, Derived& x, std::vector<Suspect>& suspects) {
-    x.alpha = s.cooling.alpha;
-    x.theta0 = s.cooling.theta0;
-    suspects.push_back({"cfd.homogeneous_cooling.theta", dflt("cfd.homogeneous_cooling.theta", 0.01), [](Derived& y, double m) { y.theta0 = m; }});
-    suspects.push_back({"cfd.homogeneous_cooling.alpha", dflt("cfd.homogeneous_cooling.alpha", 0.3), set_alpha});
+  x.alpha = s.cooling.alpha;
+  x.theta0 = s.cooling.theta0;
+  suspects.push_back({"cfd.homogeneous_cooling.theta", dflt("cfd.homogeneous_cooling.theta", 0.01), [](Derived& y, double m) { y.theta0 = m; }});
+  suspects.push_back({"cfd.homogeneous_cooling.alpha", dflt("cfd.homogeneous_cooling.alpha", 0.3), set_alpha});
 }
 
 // inclined_plane: the reference state of the scene's own keys, and the keys that set it
 void reference_inclined_plane(const CfdSetup& s, Derived& x, std::vector<Suspect>& suspects) {
-    const cfd::InclinedPlaneSpec& k = s.incline;
-    x.domain = Domain::plane;
-    x.alpha = k.alpha;
-    x.b = k.depth;
-    x.speed = std::sqrt(k.gravity * k.depth);  // the velocity scale of a layer falling its depth
-    suspects.push_back({"cfd.inclined_plane.depth", dflt("cfd.inclined_plane.depth", 0.02), set_b});
-    suspects.push_back({"cfd.inclined_plane.alpha", dflt("cfd.inclined_plane.alpha", 0.6), set_alpha});
+  const cfd::InclinedPlaneSpec& k = s.incline;
+  x.domain = Domain::plane;
+  x.alpha = k.alpha;
+  x.b = k.depth;
+  x.speed = std::sqrt(k.gravity * k.depth);  // the velocity scale of a layer falling its depth
+  suspects.push_back({"cfd.inclined_plane.depth", dflt("cfd.inclined_plane.depth", 0.02), set_b});
+  suspects.push_back({"cfd.inclined_plane.alpha", dflt("cfd.inclined_plane.alpha", 0.6), set_alpha});
 }
 
 // simple_shear: the reference state of the scene's own keys, and the keys that set it
 void reference_simple_shear(const CfdSetup& s, Derived& x, std::vector<Suspect>& suspects) {
-    x.alpha = s.shear.alpha;
-    x.speed = s.shear.shear_rate;
-    suspects.push_back({"cfd.simple_shear.shear_rate", dflt("cfd.simple_shear.shear_rate", 100.0), set_speed});
-    suspects.push_back({"cfd.simple_shear.alpha", dflt("cfd.simple_shear.alpha", 0.5), set_alpha});
+  x.alpha = s.shear.alpha;
+  x.speed = s.shear.shear_rate;
+  suspects.push_back({"cfd.simple_shear.shear_rate", dflt("cfd.simple_shear.shear_rate", 100.0), set_speed});
+  suspects.push_back({"cfd.simple_shear.alpha", dflt("cfd.simple_shear.alpha", 0.5), set_alpha});
 }
 
 // couette: its keys into the setup; returns the scene's characteristic shear rate [1/s]
 double read_couette(const Case& c, CfdSetup& s) {
   const cfd::Material& m = s.material;
-  const cfd::ModelChoice& mc = s.models;
-  (void)m;
-  (void)mc;
   double shear_scale = 0.0;
-    cfd::CouetteSpec& k = s.couette;
-    const std::string geom = c.string("cfd.couette.geometry");
-    k.geometry = geom == "plane" ? cfd::CouetteGeometry::plane : cfd::CouetteGeometry::annular;
-    if (k.geometry == cfd::CouetteGeometry::annular) {
-      k.inner_radius = c.quantity("cfd.couette.inner_radius");
-      k.outer_radius = c.quantity("cfd.couette.outer_radius");
-      if (!(k.outer_radius > k.inner_radius))
-        throw c.error("cfd.couette.outer_radius", fmt::format("outer_radius = {:g} m must exceed inner_radius = {:g} m", k.outer_radius, k.inner_radius));
-      k.outer_rotates = c.string("cfd.couette.rotating") == "outer";
-      if (!c.has("cfd.couette.speed")) throw c.error("cfd.couette", "an annular cell needs cfd.couette.speed (e.g. \"120 rpm\")");
-      k.speed = c.quantity("cfd.couette.speed");
-      shear_scale = k.speed * (k.outer_rotates ? k.outer_radius : k.inner_radius) / (k.outer_radius - k.inner_radius);
-    } else {
-      k.gap = c.quantity("cfd.couette.gap");
-      if (!c.has("cfd.couette.wall_speed")) throw c.error("cfd.couette", "a plane cell needs cfd.couette.wall_speed (e.g. \"1 m/s\")");
-      k.speed = c.quantity("cfd.couette.wall_speed");
-      shear_scale = k.speed / k.gap;
-    }
-    k.mean_alpha = c.real("cfd.couette.mean_alpha");
-    if (c.has("cfd.couette.normal_stress")) k.normal_stress = c.quantity("cfd.couette.normal_stress");
-    else if (!(k.mean_alpha < m.packing_limit))
-      throw c.error(c.has("cfd.couette.mean_alpha") ? "cfd.couette.mean_alpha" : "material.packing_limit",
-                    fmt::format("mean_alpha = {:g}; allowed: below packing_limit = {:g}", k.mean_alpha, m.packing_limit));
-    k.cells = static_cast<int>(c.integer("cfd.mesh.cells"));
-    k.moving = wall(c, "cfd.walls.moving");
-    k.fixed = wall(c, "cfd.walls.fixed");
-    k.newton.tolerance = c.real("cfd.solver.tolerance");
-    k.newton.max_iterations = static_cast<int>(c.integer("cfd.solver.max_iterations"));
-    k.max_continuation_steps = static_cast<int>(c.integer("cfd.solver.continuation_steps"));
-    k.psi = s.psi;
-    k.mean_mass = s.mean_mass;
-    s.transient = c.string("cfd.couette.model") == "transient";
-    if (s.transient) {
-      if (k.normal_stress) throw c.error("cfd.couette.normal_stress", "the transient Couette cell keeps its solids mass: give mean_alpha, not normal_stress");
-      for (const cfd::Wall* w : {&k.moving, &k.fixed})
-        if (w->kind == cfd::WallKind::torque_fitted)
-          throw c.error(w == &k.moving ? "cfd.walls.moving" : "cfd.walls.fixed", "torque-fitted is a 1D steady condition; allowed with model = \"transient\": no-slip, free-slip, johnson-jackson");
-      s.cells_z = c.has("cfd.mesh.cells_z") ? static_cast<int>(c.integer("cfd.mesh.cells_z")) : 2;
-      s.control.drive = k.geometry == cfd::CouetteGeometry::annular && k.outer_rotates ? cfd::Side::east : cfd::Side::west;
-    }
+  cfd::CouetteSpec& k = s.couette;
+  const std::string geom = c.string("cfd.couette.geometry");
+  k.geometry = geom == "plane" ? cfd::CouetteGeometry::plane : cfd::CouetteGeometry::annular;
+  if (k.geometry == cfd::CouetteGeometry::annular) {
+    k.inner_radius = c.quantity("cfd.couette.inner_radius");
+    k.outer_radius = c.quantity("cfd.couette.outer_radius");
+    if (!(k.outer_radius > k.inner_radius))
+      throw c.error("cfd.couette.outer_radius", fmt::format("outer_radius = {:g} m must exceed inner_radius = {:g} m", k.outer_radius, k.inner_radius));
+    k.outer_rotates = c.string("cfd.couette.rotating") == "outer";
+    if (!c.has("cfd.couette.speed")) throw c.error("cfd.couette", "an annular cell needs cfd.couette.speed (e.g. \"120 rpm\")");
+    k.speed = c.quantity("cfd.couette.speed");
+    shear_scale = k.speed * (k.outer_rotates ? k.outer_radius : k.inner_radius) / (k.outer_radius - k.inner_radius);
+  } else {
+    k.gap = c.quantity("cfd.couette.gap");
+    if (!c.has("cfd.couette.wall_speed")) throw c.error("cfd.couette", "a plane cell needs cfd.couette.wall_speed (e.g. \"1 m/s\")");
+    k.speed = c.quantity("cfd.couette.wall_speed");
+    shear_scale = k.speed / k.gap;
+  }
+  k.mean_alpha = c.real("cfd.couette.mean_alpha");
+  if (c.has("cfd.couette.normal_stress")) k.normal_stress = c.quantity("cfd.couette.normal_stress");
+  else if (!(k.mean_alpha < m.packing_limit))
+    throw c.error(c.has("cfd.couette.mean_alpha") ? "cfd.couette.mean_alpha" : "material.packing_limit",
+                  fmt::format("mean_alpha = {:g}; allowed: below packing_limit = {:g}", k.mean_alpha, m.packing_limit));
+  k.cells = static_cast<int>(c.integer("cfd.mesh.cells"));
+  k.moving = wall(c, "cfd.walls.moving");
+  k.fixed = wall(c, "cfd.walls.fixed");
+  k.newton.tolerance = c.real("cfd.solver.tolerance");
+  k.newton.max_iterations = static_cast<int>(c.integer("cfd.solver.max_iterations"));
+  k.max_continuation_steps = static_cast<int>(c.integer("cfd.solver.continuation_steps"));
+  k.psi = s.psi;
+  k.mean_mass = s.mean_mass;
+  s.transient = c.string("cfd.couette.model") == "transient";
+  if (s.transient) {
+    if (k.normal_stress) throw c.error("cfd.couette.normal_stress", "the transient Couette cell keeps its solids mass: give mean_alpha, not normal_stress");
+    for (const cfd::Wall* w : {&k.moving, &k.fixed})
+      if (w->kind == cfd::WallKind::torque_fitted)
+        throw c.error(w == &k.moving ? "cfd.walls.moving" : "cfd.walls.fixed", "torque-fitted is a 1D steady condition; allowed with model = \"transient\": no-slip, free-slip, johnson-jackson");
+    s.cells_z = c.has("cfd.mesh.cells_z") ? static_cast<int>(c.integer("cfd.mesh.cells_z")) : 2;
+    s.control.drive = k.geometry == cfd::CouetteGeometry::annular && k.outer_rotates ? cfd::Side::east : cfd::Side::west;
+  }
   return shear_scale;
 }
 
 // disc_impeller: its keys into the setup; returns the scene's characteristic shear rate [1/s]
 double read_disc_impeller(const Case& c, CfdSetup& s) {
   const cfd::Material& m = s.material;
-  const cfd::ModelChoice& mc = s.models;
-  (void)m;
-  (void)mc;
   double shear_scale = 0.0;
-    s.transient = true;
-    cfd::DiscImpellerSpec& d = s.disc;
-    d.vessel_diameter = c.quantity("cfd.disc_impeller.vessel_diameter");
-    d.vessel_height = c.quantity("cfd.disc_impeller.vessel_height");
-    if (c.has("cfd.disc_impeller.bed_mass")) {
-      if (c.has("cfd.disc_impeller.bed_height")) throw c.error("cfd.disc_impeller.bed_mass", "give bed_mass or bed_height, not both");
-      d.bed_mass = c.quantity("cfd.disc_impeller.bed_mass");
-    }
-    d.bed_height = c.quantity("cfd.disc_impeller.bed_height");
-    d.bed_alpha = c.real("cfd.disc_impeller.bed_alpha");
-    if (!(d.bed_alpha < m.packing_limit))
-      throw c.error("cfd.disc_impeller.bed_alpha", fmt::format("bed_alpha = {:g}; allowed: below packing_limit = {:g}", d.bed_alpha, m.packing_limit));
-    d.angular_speed = c.quantity("cfd.disc_impeller.speed");
-    d.lid = c.string("cfd.disc_impeller.top") == "lid";
-    if (c.string("cfd.walls.plate") == "torque-fitted") {
-      if (!c.has("cfd.disc_impeller.measured_torque"))
-        throw c.error("cfd.walls.plate", "a torque-fitted plate needs cfd.disc_impeller.measured_torque (e.g. \"0.01 N m\")");
-      d.plate.kind = cfd::WallKind::torque_fitted;
-      d.plate.measured_torque = c.quantity("cfd.disc_impeller.measured_torque");
-    } else {
-      d.plate = wall(c, "cfd.walls.plate");
-    }
-    d.wall = wall(c, "cfd.walls.wall");
-    d.cells_r = static_cast<int>(c.integer("cfd.mesh.cells_r"));
-    d.cells_z = c.has("cfd.mesh.cells_z") ? static_cast<int>(c.integer("cfd.mesh.cells_z")) : 32;
-    d.grading = c.real("cfd.mesh.grading");
-    {  // the cross-key bound of make_disc_impeller, located at the key that sets the bed
-      const double R = 0.5 * d.vessel_diameter;
-      const double h = d.bed_mass ? *d.bed_mass / (m.density * d.bed_alpha * std::numbers::pi * R * R) : d.bed_height;
-      if (!(h < 0.8 * d.vessel_height))
-        throw c.error(d.bed_mass ? "cfd.disc_impeller.bed_mass" : "cfd.disc_impeller.bed_height",
-                      fmt::format("the bed is {:.4g} m high at alpha {:g}; allowed: below 0.8 vessel_height = {:.4g} m (the bed climbs the wall)", h,
-                                  d.bed_alpha, 0.8 * d.vessel_height));
-    }
-    s.control.drive = cfd::Side::south;
-    shear_scale = d.angular_speed;  // tip speed over the radius
+  s.transient = true;
+  cfd::DiscImpellerSpec& d = s.disc;
+  d.vessel_diameter = c.quantity("cfd.disc_impeller.vessel_diameter");
+  d.vessel_height = c.quantity("cfd.disc_impeller.vessel_height");
+  if (c.has("cfd.disc_impeller.bed_mass")) {
+    if (c.has("cfd.disc_impeller.bed_height")) throw c.error("cfd.disc_impeller.bed_mass", "give bed_mass or bed_height, not both");
+    d.bed_mass = c.quantity("cfd.disc_impeller.bed_mass");
+  }
+  d.bed_height = c.quantity("cfd.disc_impeller.bed_height");
+  d.bed_alpha = c.real("cfd.disc_impeller.bed_alpha");
+  if (!(d.bed_alpha < m.packing_limit))
+    throw c.error("cfd.disc_impeller.bed_alpha", fmt::format("bed_alpha = {:g}; allowed: below packing_limit = {:g}", d.bed_alpha, m.packing_limit));
+  d.angular_speed = c.quantity("cfd.disc_impeller.speed");
+  d.lid = c.string("cfd.disc_impeller.top") == "lid";
+  if (c.string("cfd.walls.plate") == "torque-fitted") {
+    if (!c.has("cfd.disc_impeller.measured_torque"))
+      throw c.error("cfd.walls.plate", "a torque-fitted plate needs cfd.disc_impeller.measured_torque (e.g. \"0.01 N m\")");
+    d.plate.kind = cfd::WallKind::torque_fitted;
+    d.plate.measured_torque = c.quantity("cfd.disc_impeller.measured_torque");
+  } else {
+    d.plate = wall(c, "cfd.walls.plate");
+  }
+  d.wall = wall(c, "cfd.walls.wall");
+  d.cells_r = static_cast<int>(c.integer("cfd.mesh.cells_r"));
+  d.cells_z = c.has("cfd.mesh.cells_z") ? static_cast<int>(c.integer("cfd.mesh.cells_z")) : 32;
+  d.grading = c.real("cfd.mesh.grading");
+  {  // the cross-key bound of make_disc_impeller, located at the key that sets the bed
+    const double R = 0.5 * d.vessel_diameter;
+    const double h = d.bed_mass ? *d.bed_mass / (m.density * d.bed_alpha * std::numbers::pi * R * R) : d.bed_height;
+    if (!(h < 0.8 * d.vessel_height))
+      throw c.error(d.bed_mass ? "cfd.disc_impeller.bed_mass" : "cfd.disc_impeller.bed_height",
+                    fmt::format("the bed is {:.4g} m high at alpha {:g}; allowed: below 0.8 vessel_height = {:.4g} m (the bed climbs the wall)", h,
+                                d.bed_alpha, 0.8 * d.vessel_height));
+  }
+  s.control.drive = cfd::Side::south;
+  shear_scale = d.angular_speed;  // tip speed over the radius
   return shear_scale;
 }
 
 // homogeneous_cooling: its keys into the setup; returns the scene's characteristic shear rate [1/s]
 double read_homogeneous_cooling(const Case& c, CfdSetup& s) {
-  const cfd::Material& m = s.material;
   const cfd::ModelChoice& mc = s.models;
-  (void)m;
-  (void)mc;
   double shear_scale = 0.0;
-    cfd::CoolingSpec& h = s.cooling;
-    h.alpha = c.real("cfd.homogeneous_cooling.alpha");
-    h.theta0 = c.quantity("cfd.homogeneous_cooling.theta");
-    h.end = c.quantity("cfd.homogeneous_cooling.end");
-    h.steps = static_cast<int>(c.integer("cfd.time.steps"));
-    h.scheme = c.string("cfd.time.scheme") == "euler" ? cfd::TimeScheme::euler : cfd::TimeScheme::bdf2;
-    h.outputs = static_cast<int>(c.integer("cfd.time.outputs"));
-    if (mc.temperature != "transport")
-      throw c.error(c.has("cfd.models.temperature") ? "cfd.models.temperature" : "cfd.scene",
-                    "homogeneous_cooling has no shear, so local equilibrium (temperature = \"algebraic\", the default) gives "
-                    "Theta = 0; allowed: temperature = \"transport\"");
-    shear_scale = 1.0;
+  cfd::CoolingSpec& h = s.cooling;
+  h.alpha = c.real("cfd.homogeneous_cooling.alpha");
+  h.theta0 = c.quantity("cfd.homogeneous_cooling.theta");
+  h.end = c.quantity("cfd.homogeneous_cooling.end");
+  h.steps = static_cast<int>(c.integer("cfd.time.steps"));
+  h.scheme = c.string("cfd.time.scheme") == "euler" ? cfd::TimeScheme::euler : cfd::TimeScheme::bdf2;
+  h.outputs = static_cast<int>(c.integer("cfd.time.outputs"));
+  if (mc.temperature != "transport")
+    throw c.error(c.has("cfd.models.temperature") ? "cfd.models.temperature" : "cfd.scene",
+                  "homogeneous_cooling has no shear, so local equilibrium (temperature = \"algebraic\", the default) gives "
+                  "Theta = 0; allowed: temperature = \"transport\"");
+  shear_scale = 1.0;
   return shear_scale;
 }
 
@@ -388,38 +379,32 @@ double read_homogeneous_cooling(const Case& c, CfdSetup& s) {
 double read_inclined_plane(const Case& c, CfdSetup& s) {
   const cfd::Material& m = s.material;
   const cfd::ModelChoice& mc = s.models;
-  (void)m;
-  (void)mc;
   double shear_scale = 0.0;
-    cfd::InclinedPlaneSpec& k = s.incline;
-    k.angle = c.quantity("cfd.inclined_plane.angle");
-    k.depth = c.quantity("cfd.inclined_plane.depth");
-    k.alpha = c.real("cfd.inclined_plane.alpha");
-    k.cells = static_cast<int>(c.integer("cfd.mesh.cells"));
-    if (!(k.alpha < m.packing_limit))
-      throw c.error("cfd.inclined_plane.alpha", fmt::format("alpha = {:g}; allowed: < packing_limit = {:g}", k.alpha, m.packing_limit));
-    if (mc.rheology != "mu-i")
-      throw c.error(c.has("cfd.models.rheology") ? "cfd.models.rheology" : "cfd.scene",
-                    fmt::format("the inclined plane is solved with the mu(I) rheology of a layer of uniform alpha; cfd.models.rheology = \"{}\"; "
-                                "allowed: \"mu-i\"", mc.rheology));
-    if (k.depth < 2.0 * m.diameter)
-      throw c.error("cfd.inclined_plane.depth", fmt::format("depth = {:g} m; allowed: >= 2 particle diameters ({:g} m): a continuum needs a layer "
-                                                            "several grains deep", k.depth, 2.0 * m.diameter));
-    if (!s.shear_floor_default) k.shear_floor = c.quantity("cfd.friction.shear_floor");
-    shear_scale = std::sqrt(k.gravity / m.diameter);
+  cfd::InclinedPlaneSpec& k = s.incline;
+  k.angle = c.quantity("cfd.inclined_plane.angle");
+  k.depth = c.quantity("cfd.inclined_plane.depth");
+  k.alpha = c.real("cfd.inclined_plane.alpha");
+  k.cells = static_cast<int>(c.integer("cfd.mesh.cells"));
+  if (!(k.alpha < m.packing_limit))
+    throw c.error("cfd.inclined_plane.alpha", fmt::format("alpha = {:g}; allowed: < packing_limit = {:g}", k.alpha, m.packing_limit));
+  if (mc.rheology != "mu-i")
+    throw c.error(c.has("cfd.models.rheology") ? "cfd.models.rheology" : "cfd.scene",
+                  fmt::format("the inclined plane is solved with the mu(I) rheology of a layer of uniform alpha; cfd.models.rheology = \"{}\"; "
+                              "allowed: \"mu-i\"", mc.rheology));
+  if (k.depth < 2.0 * m.diameter)
+    throw c.error("cfd.inclined_plane.depth", fmt::format("depth = {:g} m; allowed: >= 2 particle diameters ({:g} m): a continuum needs a layer "
+                                                          "several grains deep", k.depth, 2.0 * m.diameter));
+  if (!s.shear_floor_default) k.shear_floor = c.quantity("cfd.friction.shear_floor");
+  shear_scale = std::sqrt(k.gravity / m.diameter);
   return shear_scale;
 }
 
 // simple_shear: its keys into the setup; returns the scene's characteristic shear rate [1/s]
 double read_simple_shear(const Case& c, CfdSetup& s) {
-  const cfd::Material& m = s.material;
-  const cfd::ModelChoice& mc = s.models;
-  (void)m;
-  (void)mc;
   double shear_scale = 0.0;
-    s.shear.alpha = c.real("cfd.simple_shear.alpha");
-    s.shear.shear_rate = c.quantity("cfd.simple_shear.shear_rate");
-    shear_scale = s.shear.shear_rate;
+  s.shear.alpha = c.real("cfd.simple_shear.alpha");
+  s.shear.shear_rate = c.quantity("cfd.simple_shear.shear_rate");
+  shear_scale = s.shear.shear_rate;
   return shear_scale;
 }
 

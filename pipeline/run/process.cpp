@@ -8,6 +8,7 @@
 #include <fstream>
 #include <limits>
 #include <numbers>
+#include <numeric>
 #include <optional>
 #include <sstream>
 
@@ -147,11 +148,19 @@ ProcessSpec process_setup(const Case& c) {
   return p;
 }
 
+namespace {
+// sum alpha_s V over the compartments [m3]: the flow's solids (envelope) volume
+double solids_volume(const compartments::Network& n) {
+  double v = 0.0;
+  for (int k = 0; k < n.size(); ++k) v += n.alpha_s[static_cast<std::size_t>(k)] * n.volume[static_cast<std::size_t>(k)];
+  return v;
+}
+}  // namespace
+
 std::vector<double> redistribute(const pbm::Layout& from, const std::vector<double>& vol_from, const std::vector<double>& y,
                                  const compartments::Network& to) {
   const int K = to.size();
-  double solids = 0.0;
-  for (int k = 0; k < K; ++k) solids += to.alpha_s[static_cast<std::size_t>(k)] * to.volume[static_cast<std::size_t>(k)];
+  const double solids = solids_volume(to);
   if (!(solids > 0.0)) throw std::invalid_argument("the flow holds no solids: its compartments cannot take the granules");
   pbm::Layout L{from.cells, K};
   std::vector<double> out(L.size(), 0.0);
@@ -225,8 +234,7 @@ std::string stage_dir_name(int k, const std::string& stage) {
 // The compartments that hold solids: those without (the empty freeboard above the bed, alpha_s
 // = 0, no solids flux in or out) carry no granules and are left out of the population.
 compartments::Network holding_solids(const compartments::Network& n) {
-  double solids = 0.0;
-  for (int k = 0; k < n.size(); ++k) solids += n.alpha_s[static_cast<std::size_t>(k)] * n.volume[static_cast<std::size_t>(k)];
+  const double solids = solids_volume(n);
   std::vector<int> keep;
   for (int k = 0; k < n.size(); ++k)
     if (n.alpha_s[static_cast<std::size_t>(k)] * n.volume[static_cast<std::size_t>(k)] > 1e-12 * solids) keep.push_back(k);
@@ -538,9 +546,7 @@ int run_process(const Case& c, const RunOptions& opt) {
     if (!st.times.empty() && !(t > st.times.back())) return;
     const pbm::Layout one{L.cells, 1};
     std::vector<double> v(one.size(), 0.0);
-    double V = 0.0;
-    for (double x : vol) V += x;
-    if (st.vessel_volume == 0.0) st.vessel_volume = V;
+    if (st.vessel_volume == 0.0) st.vessel_volume = std::accumulate(vol.begin(), vol.end(), 0.0);
     for (int c2 = 0; c2 < L.cells; ++c2)
       for (int k = 0; k < L.K; ++k) v[one.n(c2, 0)] += y[L.n(c2, k)] * vol[static_cast<std::size_t>(k)] / st.vessel_volume;
     for (int q = 0; q < 3; ++q)
@@ -606,8 +612,7 @@ int run_process(const Case& c, const RunOptions& opt) {
       if (!(f.net.alpha_s[static_cast<std::size_t>(k)] > 0.0) || !std::isfinite(f.net.beta0[static_cast<std::size_t>(k)]))
         throw InputError(fmt::format("{}: compartment {} has alpha_s {} and beta0 {}: no granules can be placed there", cc.flow_label, k,
                                      f.net.alpha_s[static_cast<std::size_t>(k)], f.net.beta0[static_cast<std::size_t>(k)]));
-    double bed = 0.0;
-    for (int k = 0; k < f.net.size(); ++k) bed += f.net.alpha_s[static_cast<std::size_t>(k)] * f.net.volume[static_cast<std::size_t>(k)] * in.density;
+    const double bed = solids_volume(f.net) * in.density;
     st.flows_csv += fmt::format("{},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{:.9g},{},{:.3f}\n", f.index, S.name, t,
                                 in.speed * 60.0 / (2.0 * std::numbers::pi), in.diameter, in.density, in.restitution, in.specularity, in.liquid_solid, bed,
                                 in.mean_mass, f.torque, f.mean_beta0, f.mean_theta, f.net.size(), outcome.time, outcome.steady ? 1 : 0, outcome.wall_s);
@@ -621,12 +626,8 @@ int run_process(const Case& c, const RunOptions& opt) {
       const pbm::Layout one{grid.cells(), 1};
       const pbm::VesselSummary s1 = pbm::summarise(grid, one, {1.0}, mat, y_shape.data());
       std::vector<double> scaled = y_shape;
-      double solids = 0.0, V = 0.0;
-      for (int k = 0; k < f.net.size(); ++k) {
-        solids += f.net.alpha_s[static_cast<std::size_t>(k)] * f.net.volume[static_cast<std::size_t>(k)];
-        V += f.net.volume[static_cast<std::size_t>(k)];
-      }
-      for (double& v : scaled) v *= solids / V / s1.envelope_volume;  // vessel mean concentration, envelope volume = the flow's solids
+      const double V = std::accumulate(f.net.volume.begin(), f.net.volume.end(), 0.0);
+      for (double& v : scaled) v *= solids_volume(f.net) / V / s1.envelope_volume;  // vessel mean concentration, envelope volume = the flow's solids
       st.y = redistribute(one, {V}, scaled, f.net);
       f.in = granules(pbm::Layout{grid.cells(), f.net.size()}, f.net.volume, st.y, in.speed).first;  // the bed's mass, now known
     } else {
@@ -668,7 +669,7 @@ int run_process(const Case& c, const RunOptions& opt) {
       // 1. the flow for the granules as they are, when they (or the speed) have moved
       const bool have = st.flow.index > 0;
       const pbm::Layout L0{grid.cells(), have ? st.flow.net.size() : 1};
-      const auto [in, sum0] = have ? granules(L0, st.flow.net.volume, st.y, S.speed) : granules(L0, {1.0}, y_shape, S.speed);
+      const FlowInputs in = (have ? granules(L0, st.flow.net.volume, st.y, S.speed) : granules(L0, {1.0}, y_shape, S.speed)).first;
       bool solved = false;
       const bool need = !have || (S.snapshot.empty() ? st.flow.snapshot || S.speed != st.flow.in.speed || moved(in, st.flow.in) > P.flow_tolerance
                                                      : !(st.flow.snapshot && st.flow.stage == si));  // a snapshot stands for its stage

@@ -123,6 +123,15 @@ int run_inclined_plane(const Case& c, const CfdSetup& setup, const RunOptions& o
   return 0;
 }
 
+// A steady scene's field: to the caller that goes on in memory (RunOptions::flow_out), and as
+// DIR/flow.h5 and DIR/flow.vtu.
+void keep_and_write_flow(const Case& c, const std::filesystem::path& dir, const cfd::FlowField& ff, const std::string& status, bool annular,
+                         const RunOptions& opt) {
+  if (opt.flow_out) opt.flow_out->field = ff;
+  write_atomically((dir / "flow.h5").string(), [&](const std::string& p) { write_flow_h5(p, ff, c.text(), c.effective_text(), status); });
+  write_atomically((dir / "flow.vtu").string(), [&](const std::string& p) { write_flow_vtu(p, ff, annular); });
+}
+
 // The steady Couette cell (1D): profiles.csv, flow.h5, flow.vtu, history.csv, profiles.png.
 int run_couette(const Case& c, const CfdSetup& setup, const RunOptions& opt) {
   const cfd::Closures& cl = *setup.closures;
@@ -161,14 +170,11 @@ int run_couette(const Case& c, const CfdSetup& setup, const RunOptions& opt) {
   if (!warning.empty()) std::fprintf(stderr, "hsgsim: warning: %s\n", warning.c_str());
   const cfd::FlowField ff = cfd::couette_flow_field(s, r, cl);
   if (opt.flow_out) {
-    opt.flow_out->field = ff;
     opt.flow_out->torque = r.torque;
     opt.flow_out->steady = true;
     opt.flow_out->wall_s = ms * 1e-3;
   }
-  const std::string status = warning.empty() ? "complete" : "complete; warning: " + warning;
-  write_atomically((dir / "flow.h5").string(), [&](const std::string& p) { write_flow_h5(p, ff, c.text(), c.effective_text(), status); });
-  write_atomically((dir / "flow.vtu").string(), [&](const std::string& p) { write_flow_vtu(p, ff, annular); });
+  keep_and_write_flow(c, dir, ff, warning.empty() ? "complete" : "complete; warning: " + warning, annular, opt);
   write_text_atomically(dir / "profiles.csv", profiles_csv(s, r));
   const auto& P = r.profile;
   write_text_atomically(dir / "history.csv",
@@ -209,9 +215,7 @@ int run_cooling(const Case& c, const CfdSetup& setup, const RunOptions& opt) {
   write_text_atomically(dir / "history.csv", t);
   const cfd::LocalState last = cl.at(setup.cooling.alpha, h.theta.back(), 0.0);
   const cfd::FlowField ff = cfd::uniform_flow_field("homogeneous_cooling", last, h.time.back(), cl, setup.psi, setup.mean_mass);
-  if (opt.flow_out) opt.flow_out->field = ff;
-  write_atomically((dir / "flow.h5").string(), [&](const std::string& p) { write_flow_h5(p, ff, c.text(), c.effective_text(), "complete"); });
-  write_atomically((dir / "flow.vtu").string(), [&](const std::string& p) { write_flow_vtu(p, ff, false); });
+  keep_and_write_flow(c, dir, ff, "complete", false, opt);
   if (!opt.quiet)
     std::printf("hsgsim: homogeneous cooling: Theta %.4g -> %.4g m2/s2 in %.4g s (Haff: %.4g, tau = %.5g s); outputs in %s\n",
                 h.theta.front(), h.theta.back(), h.time.back(), h.theta_haff.back(), h.tau, opt.out_dir.c_str());
@@ -230,12 +234,8 @@ int run_simple_shear(const Case& c, const CfdSetup& setup, const RunOptions& opt
   }
   if (stop_requested()) return stopped("simple-shear solve", opt);
   const cfd::FlowField ff = cfd::uniform_flow_field("simple_shear", st, 0.0, cl, setup.psi, setup.mean_mass);
-  if (opt.flow_out) {
-    opt.flow_out->field = ff;
-    opt.flow_out->steady = true;
-  }
-  write_atomically((dir / "flow.h5").string(), [&](const std::string& p) { write_flow_h5(p, ff, c.text(), c.effective_text(), "complete"); });
-  write_atomically((dir / "flow.vtu").string(), [&](const std::string& p) { write_flow_vtu(p, ff, false); });
+  if (opt.flow_out) opt.flow_out->steady = true;
+  keep_and_write_flow(c, dir, ff, "complete", false, opt);
   write_text_atomically(dir / "history.csv",
              fmt::format("time_s,theta_m2_s2,p_s_Pa,tau_Pa,mu_kin_Pa_s,mu_col_Pa_s,mu_fr_Pa_s,I\n0,{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n",
                          st.theta, st.pressure(), st.tau(), st.mu_kinetic, st.mu_collisional, st.mu_friction,

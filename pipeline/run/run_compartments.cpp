@@ -154,7 +154,6 @@ int run_compartments(const Case& c, const CompartmentsCommand& cmd_in, const Run
   std::vector<cp::CellFields> fields;
   cfd::FlowField mesh;
   std::vector<std::string> notes;
-  bool one_d = false;
   if (cmd.flow) {
     try {
       fields.push_back(cp::prepare_fields(*cmd.flow, d));
@@ -162,7 +161,6 @@ int run_compartments(const Case& c, const CompartmentsCommand& cmd_in, const Run
       throw InputError(fmt::format("{}: {}", cmd.flow_label, e.what()));
     }
     mesh = *cmd.flow;
-    one_d = mesh.scene == "couette" && mesh.faces() == mesh.cells() + 1;
   }
   for (const auto& path : cmd.snapshots) {
     cfd::FlowField f;
@@ -186,22 +184,23 @@ int run_compartments(const Case& c, const CompartmentsCommand& cmd_in, const Run
     }
     if (mesh.cells() == 0) {
       mesh = f;
-      one_d = f.scene == "couette" && f.faces() == f.cells() + 1;
     } else if (f.cells() != mesh.cells() || f.faces() != mesh.faces()) {
       throw InputError(fmt::format("{}: {} cells and {} faces; the first snapshot has {} and {} (a time series needs one mesh)", path,
                                    f.cells(), f.faces(), mesh.cells(), mesh.faces()));
     }
   }
+  const bool one_d = mesh.scene == "couette" && mesh.faces() == mesh.cells() + 1;  // hsgsim's 1D Couette
+  const std::string first = cmd.flow ? cmd.flow_label : cmd.snapshots.front();  // names the flow in messages
   const cp::CellFields f = fields.size() == 1 ? fields.front() : cp::average(fields);
   cp::BuildResult r;
   try {
     r = cp::build_network(mesh, f, o);
   } catch (const std::invalid_argument& e) {
-    throw InputError(fmt::format("{}: {}", cmd.flow ? cmd.flow_label : cmd.snapshots.front(), e.what()));
+    throw InputError(fmt::format("{}: {}", first, e.what()));
   } catch (const std::runtime_error& e) {
     // e.g. the flow reconciliation cannot factorise the flow graph of a snapshot whose face
     // fluxes are extreme (found by fuzzing): the snapshot's data, not a bug
-    throw InputError(fmt::format("{}: no compartments can be built from this flow field: {}", cmd.flow ? cmd.flow_label : cmd.snapshots.front(), e.what()));
+    throw InputError(fmt::format("{}: no compartments can be built from this flow field: {}", first, e.what()));
   }
   r.notes.insert(r.notes.end(), notes.begin(), notes.end());
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -118,6 +118,18 @@ with h5py.File(d + "/flows/01-dry_mixing/flow.h5", "r") as f:
 with h5py.File(d + "/pbm.h5", "r") as p:
     assert "rtol = 0.0001" in p["case_effective"][()].decode()
 PY
+# the binder as nuclei into the compartment of the highest beta0: 2e-4 kg/s of liquid for 30 s in
+# nuclei of 2e-10 kg solid + 2e-10 kg liquid: 6e-3 kg of liquid, and as much solid gained
+sed 's|^liquid_as   = "rewetting"|liquid_as = "nuclei"\nliquid_to = "highest-beta0"\nnucleus_solid_mass = "2e-10 kg"\nnucleus_liquid_mass = "2e-10 kg"|' "$small" > "$OUT/nuclei.toml"
+HSGSIM_PLOTS=off "$H" run "$OUT/nuclei.toml" --out "$OUT/n" -q || fail "nuclei: exit $?"
+/usr/bin/python3 - "$OUT/n/timeline.csv" <<'PY' || fail "the nuclei's liquid or solid is wrong"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+s0, s1, l1 = float(rows[0]["solid_mass_kg"]), float(rows[-1]["solid_mass_kg"]), float(rows[-1]["liquid_mass_kg"])
+assert abs(l1 / 6e-3 - 1) < 1e-6, l1
+assert abs((s1 - s0) / 6e-3 - 1) < 1e-6, (s0, s1)
+print(f"nuclei: liquid {l1:.9g} kg, solid gained {s1 - s0:.9g} kg (exact 6e-3 each)")
+PY
 # a sweep of processes, serial and under mpirun with 2 ranks: the same table
 HSGSIM_PLOTS=off "$H" sweep "$small" -q -j 2 --out "$OUT/sw" --vary 'cfd.disc_impeller.speed="600 rpm","800 rpm"' || fail "sweep of a process: exit $?"
 awk -F, 'NR > 1 && ($3 != "complete" || $4 == "" || $6 == "" || $8 == "") { exit 1 }' "$OUT/sw/sweep.csv" || fail "sweep.csv of a process: $(cat "$OUT/sw/sweep.csv")"
