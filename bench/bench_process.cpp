@@ -9,6 +9,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
@@ -28,9 +29,16 @@ fs::path scratch(const std::string& name) {
   return p;
 }
 
-// the default process's flow for granules of diameter d (the dry start: 0.105 mm)
-Case flow_case(double d) {
-  return Case::from_string(default_process_text(), "<built-in default case>", {fmt::format("material.diameter={:.17g}", d)});
+// the default process's flow for granules of diameter d (the dry start: 0.105 mm); warm: with
+// the windows of a warm-started flow (process.warm_windows), as the process runs it
+Case flow_case(double d, bool warm = false) {
+  std::vector<std::string> sets = {fmt::format("material.diameter={:.17g}", d)};
+  if (warm) {
+    const Case c = Case::from_string(default_process_text(), "<built-in default case>");
+    const double f = process_setup(c).warm_windows;
+    for (const char* k : {"cfd.transient.steady_window", "cfd.transient.average_window"}) sets.push_back(fmt::format("{}={:.17g}", k, f * c.quantity(k)));
+  }
+  return Case::from_string(default_process_text(), "<built-in default case>", sets);
 }
 
 FlowOutcome solve(const Case& c, const fs::path& dir, const std::string& warm) {
@@ -59,7 +67,7 @@ void BM_FlowWarmStart(benchmark::State& state) {
   setenv("HSGSIM_PLOTS", "off", 1);
   const fs::path first = scratch("warm_first");
   (void)solve(flow_case(0.1e-3), first, "");
-  const Case c = flow_case(0.11e-3);
+  const Case c = flow_case(0.11e-3, true);
   FlowOutcome o;
   for (auto _ : state) o = solve(c, scratch("warm"), (first / "checkpoint.h5").string());
   state.counters["flow_time_s"] = o.time;

@@ -121,7 +121,11 @@ int main(int argc, char** argv) {
   auto* study = app.add_subcommand("study", "Speed against accuracy: a case at a ladder of one setting; DIR/study.csv, DIR/study_pareto.png");
   study->add_option("CASE", study_opt.case_file, "Case file (TOML)")->required()->check(CLI::ExistingFile);
   study->add_option("--out", out_dir, "Output directory")->required();
-  study->add_option("--ladder", study_opt.ladder, "KEY=v1,v2,... (e.g. cfd.mesh.cells=25,50,100,200)")->type_name("KEY=VALUES")->required();
+  study->add_option("--ladder", study_opt.ladders, "KEY=v1,v2,... (e.g. cfd.mesh.cells=25,50,100,200; repeatable: zipped, e.g. a 2D mesh's cells_r and cells_z)")
+      ->type_name("KEY=VALUES")
+      ->required();
+  std::string study_only;
+  study->add_option("--only", study_only, "cfd: run just the flow of each setting (hsgsim cfd)")->check(CLI::IsMember({"cfd"}));
   study->add_option("--target", study_opt.target, "Relative error for the cheapest-setting line (default 0.01)");
   study->add_option("-j,--jobs", study_opt.jobs, "Runs at a time (processes)")->check(CLI::Range(1, 256));
   for (auto* sc : {pbm, cfd, comp, run, check, schema_cmd, sweep, study}) {
@@ -152,6 +156,7 @@ int main(int argc, char** argv) {
     if (study->parsed()) {
       opt.command = "study";
       study_opt.sets = sets;
+      study_opt.only_cfd = study_only == "cfd";
       opt.out_dir = out_dir;
       out = std::make_unique<OutputDir>(out_dir, command_line);
       const StopGuard guard(opt.max_wall_s);

@@ -83,9 +83,14 @@ void add_process_keys(std::vector<KeySpec>& s) {
   add(str("process.flow_diameter", "sauter", {"sauter", "d50"}, "The granules' mean diameter that the flow takes as its particle diameter: sauter (d32, the momentum-relevant mean: drag and collision rates per solids volume scale with the surface per volume) or d50 (mass median)."));
   add(str("process.beta0_between_flows", "extrapolated", {"extrapolated", "held"}, "The aggregation rate between two flow solves. held: each compartment keeps the last flow's beta0 (a first-order lag: the granules grow, their beta0 with them); extrapolated: beta0 x (d / d_flow)^q every output interval, q the secant exponent of the mean beta0 over the last two flows at this speed (1.5, the share of m_n ~ d^3, without two), so the flow re-solve corrects a prediction instead of a held value (docs/process.md)."));
   add(str("process.warm_start", "yes", {"yes", "no"}, "yes: each flow after the first starts from the last flow's state (same mesh); no: from rest."));
+  add(num("process.warm_windows", KeyType::real, "0.5", 0.5, 0, true, 1, false, "A warm-started flow's cfd.transient steady_window and average_window as this fraction of the case's: it starts within flow_tolerance of its steady state, so the windows that a cold start needs to outlast its spin-up only measure the same state longer (docs/process.md: the measured trade)."));
   add(other("process.wetting", KeyType::table, "Flow properties as functions of the granules' liquid/solid mass ratio, linear between the rows and constant beyond the ends (omit a column: the case's value throughout)."));
   add(other("process.wetting.liquid_solid_ratio", KeyType::quantity_list, "Liquid/solid mass ratios of the rows (ascending, >= 0)."));
   add(num("process.wetting.restitution", KeyType::real_list, "material.restitution", std::nullopt, 0, true, 1, true, "Particle-particle restitution e at each row (wet granules dissipate more: e_wet = e_dry (1 - St*/St), Ennis et al. 1991)."));
+  add(other("process.wetting.stokes", KeyType::table, "The wet restitution from the viscous Stokes number instead of the restitution column (Ennis et al. 1991): e = e_dry (1 - St*/St), St = 4 rho d u0 / (9 mu), St* = (1 + 1/e_dry) ln(h/h_a), u0 = 4 sqrt(Theta/pi) of the last flow, h the binder over the granule surface (docs/process.md)."));
+  add(qr("process.wetting.stokes.binder_viscosity", "Pa s", "1 mPa s", 1e-3, 0, true, 1e6, "Binder viscosity mu (water: 1 mPa s; HPMC/PVP solutions 10-1000 mPa s)."));
+  add(qr("process.wetting.stokes.asperity", "m", "1 um", 1e-6, 0, true, 1, "Asperity height h_a of the granule surface: the squeeze film ends there (order of magnitude; not fitted)."));
+  add(num("process.wetting.stokes.floor", KeyType::real, "0.3", 0.3, 0, true, 1, false, "The smooth floor f of the restitution, e = f + w ln(1 + exp((e_wet - f)/w)) >= f with w = f/10 (below material.restitution), where pairs stick (St <= St*: e_wet <= 0) and kinetic theory, which needs e > 0, no longer holds; St and St* are in beta0_by_flow.csv."));
   add(num("process.wetting.specularity", KeyType::real_list, "cfd.walls.specularity", std::nullopt, 0, true, 1, false, "Johnson-Jackson specularity at each row (wet granules adhere to the walls: paper I traces the dry-to-wet torque rise to it)."));
 }
 
@@ -204,6 +209,8 @@ void add_cfd_keys(std::vector<KeySpec>& s) {
   add(num("cfd.transient.cfl", KeyType::real, "0.4", 0.4, 0, true, 0.5, false, "Convective limit of the time step (<= 0.5 keeps alpha bounded)."));
   add(q("cfd.transient.dt_max", "s", "1 ms", 1e-3, 0, true, "Largest time step."));
   add(str("cfd.transient.scheme", "euler", {"euler", "bdf2"}, "euler: backward Euler for the implicit parts; bdf2: BDF2 for the momentum inertia (measured: no gain in order, docs/cfd.md)."));
+  add(str("cfd.transient.pressure_solver", "direct", {"direct", "multigrid"}, "The pressure correction's linear solver: direct (Eigen's sparse LDLT) or multigrid (hypre's PFMG-preconditioned CG: cost per solve ~ cells; needs a build with hypre; docs/cfd.md has the measured choice)."));
+  add(num("cfd.transient.pressure_tolerance", KeyType::real, "1e-10", 1e-10, 0, true, 1e-3, false, "multigrid: the relative residual |b - A x|/|b| of the pressure correction (a solve that misses it is redone by the direct solver, counted in history.csv's direct_solves)."));
   add(q("cfd.transient.dt_initial", "s", "10 us", 1e-5, 0, true, "First time step."));
   add(q("cfd.transient.dt_min", "s", "1e-10 s", 1e-10, 0, true, "Smallest time step: a step limit below it ends the run with exit code 3 (cell, field, time; the last good state kept)."));
   add(q("cfd.transient.theta0", "m2/s2", "1e-4 m2/s2", 1e-4, 0, true, "Initial granular temperature."));

@@ -52,6 +52,7 @@ const std::map<std::string, UnitDef, std::less<>>& units() {
     t["Hz"] = {1, Dimension{{0, 0, -1}}}; t["rpm"] = {2 * std::numbers::pi / 60, Dimension{{0, 0, -1}}};
     t["rad"] = {1, one}; t["deg"] = {std::numbers::pi / 180, one}; t["1"] = {1, one};
     t["N"] = {1, Dimension{{1, 1, -2}}}; t["Pa"] = {1, Dimension{{1, -1, -2}}}; t["kPa"] = {1e3, Dimension{{1, -1, -2}}};
+    t["mPa"] = {1e-3, Dimension{{1, -1, -2}}}; t["cP"] = {1e-3, Dimension{{1, -1, -1}}};  // mPa s, centipoise: viscosities
     t["J"] = {1, Dimension{{1, 2, -2}}}; t["W"] = {1, Dimension{{1, 2, -3}}};
     return t;
   }();

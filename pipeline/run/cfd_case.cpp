@@ -13,6 +13,8 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "cfd/solver/struct_poisson.hpp"
+
 namespace hsgsim::pipeline {
 
 namespace {
@@ -573,6 +575,10 @@ CfdSetup cfd_setup(const Case& c) {
     s.disc.theta0 = s.theta0;
     s.checkpoint_every = c.integer("cfd.transient.checkpoint_every");
     s.bdf2 = c.string("cfd.transient.scheme") == "bdf2";
+    s.pressure_solver = c.string("cfd.transient.pressure_solver") == "multigrid" ? cfd::PressureSolver::multigrid : cfd::PressureSolver::direct;
+    if (s.pressure_solver == cfd::PressureSolver::multigrid && !cfd::StructPoisson::available())
+      throw c.error("cfd.transient.pressure_solver", "multigrid needs hypre (libhypre-dev) at build time and this build has none; allowed: direct");
+    s.pressure_tolerance = c.real("cfd.transient.pressure_tolerance");
   }
   if (mfp_limiter) {
     double L = scene_table(s.scene).length(s);  // the domain's smallest extent

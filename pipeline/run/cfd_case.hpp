@@ -32,6 +32,8 @@ struct CfdSetup {
   double cfl = 0.4, dt_max = 1e-3, dt_initial = 1e-5, dt_min = 1e-10, theta0 = 1e-4;  //!< [-], [s], [s], [s], [m2/s2]
   long checkpoint_every = 2000;
   bool bdf2 = false;
+  cfd::PressureSolver pressure_solver = cfd::PressureSolver::direct;
+  double pressure_tolerance = 1e-10;
   double snapshot_interval = 0.05;  //!< [s]
   int cells_z = 2;                  //!< couette transient: cells along the axis
   double psi = 1.0, mean_mass = 0.0;  //!< cfd.beta0.efficiency, cfd.beta0.mean_mass (0: one particle)

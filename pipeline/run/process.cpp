@@ -40,6 +40,21 @@ double WettingColumn::at(double x, double constant) const {
   return value[hi - 1] + w * (value[hi] - value[hi - 1]);
 }
 
+StokesRestitution stokes_restitution(const StokesWetting& w, double e_dry, double d, double rho, double ls, double theta) {
+  StokesRestitution r;
+  r.e = r.e_wet = e_dry;
+  const double h = ls / (1.0 + ls) * rho * d / (6.0 * w.liquid_density);
+  const double u0 = 4.0 * std::sqrt(std::max(theta, 0.0) / std::numbers::pi);
+  if (!(h > w.asperity) || !(u0 > 0.0)) return r;  // no layer over the asperities (or no collisions yet): dry
+  r.stokes = 4.0 * rho * d * u0 / (9.0 * w.viscosity);
+  r.critical = (1.0 + 1.0 / e_dry) * std::log(h / w.asperity);
+  r.e_wet = e_dry * (1.0 - r.critical / r.stokes);
+  const double width = 0.1 * w.floor, z = (r.e_wet - w.floor) / width;  // e = f + w ln(1 + exp((e_wet - f)/w)), w = f/10
+  r.e = w.floor + width * (z > 30.0 ? z + std::log1p(std::exp(-z)) : std::log1p(std::exp(z)));
+  r.e = std::min(r.e, e_dry);  // the floor's lift (< w e^-(e_dry - f)/w there) never takes it above the dry value
+  return r;
+}
+
 ProcessSpec process_setup(const Case& c) {
   ProcessSpec p;
   bool solves = false;  // some stage solves its flow (the others give a snapshot)
@@ -128,6 +143,7 @@ ProcessSpec process_setup(const Case& c) {
   p.output_interval = c.quantity("process.output_interval");
   p.d50 = c.string("process.flow_diameter") == "d50";
   p.warm_start = c.string("process.warm_start") == "yes";
+  p.warm_windows = c.real("process.warm_windows");
   p.extrapolate = c.string("process.beta0_between_flows") == "extrapolated";
   if (c.has("process.wetting")) {
     std::vector<double> ratio;
@@ -143,6 +159,18 @@ ProcessSpec process_setup(const Case& c) {
       if (v.size() != ratio.size())
         throw c.error(key, fmt::format("{} values for {} rows of liquid_solid_ratio; allowed: one value per row", v.size(), ratio.size()));
       (std::string(col) == "restitution" ? p.restitution : p.specularity) = WettingColumn{ratio, v};
+    }
+    if (c.has("process.wetting.stokes")) {
+      if (c.has("process.wetting.restitution"))
+        throw c.error("process.wetting.stokes", "the restitution comes from the Stokes number or from the restitution column, not both; allowed: one of them");
+      p.stokes.on = true;
+      p.stokes.viscosity = c.quantity("process.wetting.stokes.binder_viscosity");
+      p.stokes.asperity = c.quantity("process.wetting.stokes.asperity");
+      p.stokes.floor = c.real("process.wetting.stokes.floor");
+      if (!(p.stokes.floor < c.real("material.restitution")))
+        throw c.error("process.wetting.stokes.floor", fmt::format("{:g} is not below the dry restitution material.restitution = {:g}; allowed: floor < material.restitution",
+                                                                   p.stokes.floor, c.real("material.restitution")));
+      p.stokes.liquid_density = c.quantity("material.liquid_density");
     }
   }
   return p;
@@ -188,6 +216,7 @@ namespace {
 // What the flow is solved for: the granules as they are (and the stage's speed).
 struct FlowInputs {
   double speed = 0, diameter = 0, density = 0, restitution = 0, specularity = 0, mass = 0, mean_mass = 0, liquid_solid = 0;
+  double stokes = 0, critical_stokes = 0;  //!< St and St* of [process.wetting.stokes] (0: not used, or dry)
 };
 
 double moved(const FlowInputs& a, const FlowInputs& b) {
@@ -485,6 +514,7 @@ int run_process(const Case& c, const RunOptions& opt) {
   const double R = 0.5 * c.quantity("cfd.disc_impeller.vessel_diameter"), bed_alpha = c.real("cfd.disc_impeller.bed_alpha");
   const double case_e = c.real("material.restitution"), case_spec = c.real("cfd.walls.specularity");
 
+  Checkpointed st;
   // the granules of a population state (layout L, compartment volumes vol)
   auto granules = [&](const pbm::Layout& L, const std::vector<double>& vol, const std::vector<double>& y, double speed) {
     const pbm::VesselSummary s = pbm::summarise(grid, L, vol, mat, y.data());
@@ -495,7 +525,14 @@ int run_process(const Case& c, const RunOptions& opt) {
     in.mass = solid + liquid;
     in.density = in.mass / s.envelope_volume;
     in.liquid_solid = solid > 0.0 ? liquid / solid : 0.0;
-    in.restitution = P.restitution.at(in.liquid_solid, case_e);
+    if (P.stokes.on) {  // at the last flow's Theta (the first flow: dry, or e_dry until a flow has given one)
+      const StokesRestitution r = stokes_restitution(P.stokes, case_e, in.diameter, in.density, in.liquid_solid, st.flow.index > 0 ? st.flow.mean_theta : 0.0);
+      in.restitution = r.e;
+      in.stokes = r.stokes;
+      in.critical_stokes = r.critical;
+    } else {
+      in.restitution = P.restitution.at(in.liquid_solid, case_e);
+    }
     in.specularity = P.specularity.at(in.liquid_solid, case_spec);
     // m_n of beta0 (Eq. 8.5): the flow's particle, the granule of diameter d and the envelope
     // density (theta_s = m Theta belongs to the particle whose Theta the flow computes), unless
@@ -504,7 +541,6 @@ int run_process(const Case& c, const RunOptions& opt) {
     return std::pair{in, s};
   };
 
-  Checkpointed st;
   const std::string case_effective = c.effective_text();
   const fs::path cp_path = dir / "process_checkpoint.h5";
   fs::path flows_from = dir;  // where the last flow's directory is (the restart's directory)
@@ -514,7 +550,7 @@ int run_process(const Case& c, const RunOptions& opt) {
     if (!opt.quiet) std::printf("hsgsim: restarting the process at t = %.6g s (stage %d of %zu, %d flows solved)\n", st.t, st.stage + 1, P.stages.size(), st.flow.index);
   } else {
     st.timeline = "time_s,stage,d10_m,d50_m,d90_m,liquid_solid_ratio,torque_N_m,mean_beta0_m2_5_s,compartments,flow_solves,d32_m,solid_mass_kg,liquid_mass_kg\n";
-    st.flows_csv = "flow,stage,time_s,speed_rpm,diameter_m,density_kg_m3,restitution,specularity,liquid_solid_ratio,bed_mass_kg,mean_mass_kg,torque_N_m,mean_beta0_m2_5_s,mean_theta_m2_s2,compartments,flow_time_s,steady,wall_s\n";
+    st.flows_csv = "flow,stage,time_s,speed_rpm,diameter_m,density_kg_m3,restitution,stokes_number,critical_stokes_number,specularity,liquid_solid_ratio,bed_mass_kg,mean_mass_kg,torque_N_m,mean_beta0_m2_5_s,mean_theta_m2_s2,compartments,flow_time_s,steady,wall_s\n";
   }
   // the shape of the start on one compartment (number 1 per m3): the first flow's granules
   pbm::PbmSpec shape = B;
@@ -571,6 +607,10 @@ int run_process(const Case& c, const RunOptions& opt) {
     f.stage = si;
     f.snapshot = !S.snapshot.empty();
     if (f.snapshot) sets.resize(3);  // a snapshot's compartments read the granules' material only
+    const fs::path last_checkpoint = flows_from / st.flow.dir / "checkpoint.h5";
+    const bool warm = P.warm_start && st.flow.index > 0 && !st.flow.snapshot && !f.snapshot && fs::exists(last_checkpoint);
+    if (warm && P.warm_windows < 1.0)
+      for (const char* k : {"cfd.transient.steady_window", "cfd.transient.average_window"}) sets.push_back(fmt::format("{}={}", k, num(P.warm_windows * c.quantity(k))));
     const Case fc = Case::from_string(c.effective_text(), c.source(), sets);  // the case as it runs (--set applied), and the granules
     RunOptions fo = opt;
     fo.out_dir = (dir / f.dir).string();
@@ -580,8 +620,7 @@ int run_process(const Case& c, const RunOptions& opt) {
     FlowOutcome outcome;
     outcome.torque = std::numeric_limits<double>::quiet_NaN();
     fo.flow_out = &outcome;
-    const fs::path last_checkpoint = flows_from / st.flow.dir / "checkpoint.h5";
-    if (P.warm_start && st.flow.index > 0 && !st.flow.snapshot && fs::exists(last_checkpoint)) fo.warm_start = last_checkpoint.string();
+    if (warm) fo.warm_start = last_checkpoint.string();
     const auto t0 = std::chrono::steady_clock::now();
     if (!f.snapshot) {
       const int rc = run_cfd_case(fc, fo);
@@ -613,8 +652,8 @@ int run_process(const Case& c, const RunOptions& opt) {
         throw InputError(fmt::format("{}: compartment {} has alpha_s {} and beta0 {}: no granules can be placed there", cc.flow_label, k,
                                      f.net.alpha_s[static_cast<std::size_t>(k)], f.net.beta0[static_cast<std::size_t>(k)]));
     const double bed = solids_volume(f.net) * in.density;
-    st.flows_csv += fmt::format("{},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{:.9g},{},{:.3f}\n", f.index, S.name, t,
-                                in.speed * 60.0 / (2.0 * std::numbers::pi), in.diameter, in.density, in.restitution, in.specularity, in.liquid_solid, bed,
+    st.flows_csv += fmt::format("{},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{:.9g},{},{:.3f}\n", f.index, S.name, t,
+                                in.speed * 60.0 / (2.0 * std::numbers::pi), in.diameter, in.density, in.restitution, in.stokes, in.critical_stokes, in.specularity, in.liquid_solid, bed,
                                 in.mean_mass, f.torque, f.mean_beta0, f.mean_theta, f.net.size(), outcome.time, outcome.steady ? 1 : 0, outcome.wall_s);
     if (!opt.quiet)
       std::printf("hsgsim: flow %d (%s, t = %.4g s): %.0f rpm, d %.4g mm, rho %.5g kg/m3, e %.3g, specularity %.3g: torque %.5g N m, mean beta0 %.4g m2.5/s, %d compartments (%.1f s)\n",

@@ -52,14 +52,44 @@ struct WettingColumn {
   [[nodiscard]] double at(double liquid_solid, double constant) const;
 };
 
+//! The wet granules' restitution from the viscous Stokes number (Ennis, Tardos & Pfeffer 1991,
+//! Powder Technol. 65, 257): two granules approaching through a binder layer of thickness h lose
+//! velocity to viscous squeeze flow down to the asperity height h_a, rebound with the dry e,
+//! and lose again separating:
+//!   e_wet = e_dry (1 - St*/St),  St = 8 rho a u0 / (9 mu) = 4 rho d u0 / (9 mu),
+//!   St* = (1 + 1/e_dry) ln(h / h_a)   (St <= St*: the pair sticks, e_wet <= 0),
+//! rho the granules' envelope density, d their diameter, mu the binder viscosity, u0 the
+//! collision velocity: the mean relative speed of two granules at the last flow's Theta,
+//! 4 sqrt(Theta / pi) (Maxwellian); h the liquid spread over the granule's surface,
+//! h = (L/S / (1 + L/S)) rho d / (6 rho_l) (all the binder on the surface: the upper bound; with
+//! pores holding part of it h is smaller). h <= h_a: no layer, e_dry. Kinetic theory needs
+//! e > 0 (and is tested down to e ~ 0.46): e = f + w ln(1 + exp((e_wet - f) / w)), w = f/10, a
+//! smooth floor f (e >= f; e = e_wet to w e^-(e_wet - f)/w above it; at most e_dry), with St and St* in
+//! beta0_by_flow.csv: where it acts, the pairs stick, and the flow of sticking granules is
+//! beyond kinetic theory.
+struct StokesWetting {
+  bool on = false;
+  double viscosity = 1e-3;   //!< mu [Pa s]
+  double asperity = 1e-6;    //!< h_a [m]
+  double floor = 0.3;        //!< f [-]
+  double liquid_density = 1000.0;  //!< rho_l [kg/m3]
+};
+struct StokesRestitution {
+  double e = 0, e_wet = 0, stokes = 0, critical = 0;  //!< e used, e_wet before the floor, St, St*
+};
+[[nodiscard]] StokesRestitution stokes_restitution(const StokesWetting& w, double e_dry, double diameter, double density, double liquid_solid,
+                                                   double theta);
+
 struct ProcessSpec {
   std::vector<StageSpec> stages;
   double flow_tolerance = 0.1;
   double output_interval = 5.0;  //!< [s]
   bool d50 = false;              //!< the flow's diameter: d50 (else Sauter d32)
   bool warm_start = true;
+  double warm_windows = 0.5;     //!< a warm-started flow's steady and average windows, as a fraction of the case's
   bool extrapolate = true;       //!< beta0 between flows: carried along the growth (else held)
   WettingColumn restitution, specularity;
+  StokesWetting stokes;          //!< [process.wetting.stokes]: the restitution from the Stokes number instead of a column
 };
 
 //! Reads and checks [process] (located errors): every stage key, the scene, the tables

@@ -62,6 +62,45 @@ Scene couette_scene(const CfdSetup& s, const cfd::Closures& cl) {
   return sc;
 }
 
+Scene disc_impeller_scene(const CfdSetup& s, const cfd::Closures& cl) {
+  cfd::DiscImpellerSetup d = cfd::make_disc_impeller(s.disc, cl, s.gas);
+  Scene sc;
+  sc.grid = std::move(d.grid);
+  sc.flow = d.flow;
+  sc.flow.grid = sc.grid.get();
+  sc.initial = std::move(d.initial);
+  sc.alpha_bed = s.disc.bed_alpha;
+  sc.what = fmt::format("disc impeller ({:.4g} mm vessel, {:.0f} rpm, bed {:.4g} mm, {} x {} cells)", s.disc.vessel_diameter * 1e3,
+                        s.disc.angular_speed * 60.0 / (2.0 * std::numbers::pi), d.bed_height * 1e3, s.disc.cells_r, s.disc.cells_z);
+  return sc;
+}
+
+// The disc impeller's own output: the bed surface's velocities (thesis Figure 9.8)
+std::string surface_velocity_csv(const cfd::Grid2D& g, const cfd::TwoFluidState& s, double alpha_bed) {
+  std::string t = "r_m,z_surface_m,alpha_s,u_theta_m_s,u_r_m_s,u_z_m_s\n";
+  for (const auto& p : cfd::surface_velocity(g, s, 0.5 * alpha_bed))
+    t += fmt::format("{:.9g},{:.9g},{:.6g},{:.9g},{:.9g},{:.9g}\n", p.r, p.z, p.alpha, p.u_theta, p.u_r, p.u_z);
+  return t;
+}
+
+// The transient scenes: how each is built and which files of its own it writes (the name is
+// the schema's cfd.scene; the steady scenes are run_cfd.cpp's kRunners)
+struct TransientScene {
+  const char* name;
+  Scene (*build)(const CfdSetup&, const cfd::Closures&);
+  const char* own_file;  // nullptr: none
+  std::string (*own)(const cfd::Grid2D&, const cfd::TwoFluidState&, double alpha_bed);
+};
+constexpr TransientScene kTransientScenes[] = {
+    {"couette", couette_scene, nullptr, nullptr},
+    {"disc_impeller", disc_impeller_scene, "surface_velocity.csv", surface_velocity_csv},
+};
+const TransientScene& transient_scene(const std::string& name) {
+  for (const auto& t : kTransientScenes)
+    if (name == t.name) return t;
+  throw std::logic_error("scene '" + name + "' is not a transient scene of run_transient.cpp");
+}
+
 std::string history_csv(const std::vector<cfd::HistoryRow>& h, cfd::Side drive, double volume) {
   std::string t = "time_s,dt_s,torque_N_m,torque_walls_N_m,mean_alpha_s,mean_theta_m2_s2,kinetic_energy_J,bed_height_m,wall_height_m,max_alpha_s,solids_volume_m3,packing_cells,slip_fraction,dt_limit,linear_iterations,direct_solves\n";
   for (const auto& r : h) {
@@ -199,24 +238,16 @@ int run_transient_case(const Case& c, CfdSetup& setup, const RunOptions& opt) {
   const StopGuard stop_guard(opt.max_wall_s);  // for direct callers; inside the CLI's guard a no-op
   const cfd::Closures& cl = *setup.closures;
   const std::filesystem::path dir(opt.out_dir);
+  const TransientScene& scene = transient_scene(setup.scene);
   Scene sc;
   try {
-    if (setup.scene == "disc_impeller") {
-      cfd::DiscImpellerSetup d = cfd::make_disc_impeller(setup.disc, cl, setup.gas);
-      sc.grid = std::move(d.grid);
-      sc.flow = d.flow;
-      sc.flow.grid = sc.grid.get();
-      sc.initial = std::move(d.initial);
-      sc.alpha_bed = setup.disc.bed_alpha;
-      sc.what = fmt::format("disc impeller ({:.4g} mm vessel, {:.0f} rpm, bed {:.4g} mm, {} x {} cells)", setup.disc.vessel_diameter * 1e3,
-                            setup.disc.angular_speed * 60.0 / (2.0 * std::numbers::pi), d.bed_height * 1e3, setup.disc.cells_r, setup.disc.cells_z);
-    } else {
-      sc = couette_scene(setup, cl);
-    }
+    sc = scene.build(setup, cl);
     sc.flow.cfl = setup.cfl;
     sc.flow.dt_max = setup.dt_max;
     sc.flow.dt_initial = setup.dt_initial;
     sc.flow.bdf2 = setup.bdf2;
+    sc.flow.pressure_solver = setup.pressure_solver;
+    sc.flow.pressure_tolerance = setup.pressure_tolerance;
     sc.flow.dt_min = setup.dt_min;
     sc.flow.validate();
   } catch (const std::invalid_argument& e) {
@@ -340,12 +371,9 @@ int run_transient_case(const Case& c, CfdSetup& setup, const RunOptions& opt) {
   write_atomically((dir / "flow.vtu").string(), [&](const std::string& p) { write_grid2d_vtu(p, g, ff); });
   write_text_atomically(dir / "fields.csv", fields_csv(g, ff));
   std::vector<std::string> outs = {"flow.h5", "flow.vtu", "flow_series.pvd", "history.csv", "fields.csv", "checkpoint.h5"};
-  if (setup.scene == "disc_impeller") {
-    std::string t = "r_m,z_surface_m,alpha_s,u_theta_m_s,u_r_m_s,u_z_m_s\n";
-    for (const auto& p : cfd::surface_velocity(g, prog.flow, 0.5 * sc.alpha_bed))
-      t += fmt::format("{:.9g},{:.9g},{:.6g},{:.9g},{:.9g},{:.9g}\n", p.r, p.z, p.alpha, p.u_theta, p.u_r, p.u_z);
-    write_text_atomically(dir / "surface_velocity.csv", t);
-    outs.emplace_back("surface_velocity.csv");
+  if (scene.own) {
+    write_text_atomically(dir / scene.own_file, scene.own(g, prog.flow, sc.alpha_bed));
+    outs.emplace_back(scene.own_file);
   }
   if (opt.plots && run_plot("plot_maps.py", {(dir / "fields.csv").string()}, {(dir / "maps.png").string()}, opt.quiet)) outs.emplace_back("maps.png");
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

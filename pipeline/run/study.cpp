@@ -53,44 +53,67 @@ Richardson richardson(double f1, double f2, double f3, double r21, double r32) {
 }
 
 int run_study(const StudyOptions& s, const RunOptions& opt) {
-  const Varied lad = parse_vary(s.ladder);
-  const KeySpec* spec = find_key(lad.key);
-  const bool count = spec->type == KeyType::integer;
-  if (!count && spec->type != KeyType::real && spec->type != KeyType::quantity)
-    throw InputError(fmt::format("--ladder {}: a {} key; allowed: a number (an integer count such as cfd.mesh.cells, or a tolerance or step such as pbm.solver.rtol)",
-                                 lad.key, spec->type == KeyType::string ? "string" : "non-numeric"));
-  if (lad.values.size() < 2) throw InputError(fmt::format("--ladder {}: one value; allowed: two or more (three for an observed order)", lad.key));
+  if (s.ladders.empty()) throw InputError("--ladder: none given; allowed: KEY=v1,v2,... (repeatable, zipped)");
+  struct Ladder {
+    Varied v;
+    const KeySpec* spec = nullptr;
+    bool count = false;
+  };
+  std::vector<Ladder> lads;
+  for (const auto& text : s.ladders) {
+    Ladder l;
+    l.v = parse_vary(text);
+    l.spec = find_key(l.v.key);
+    l.count = l.spec->type == KeyType::integer;
+    if (!l.count && l.spec->type != KeyType::real && l.spec->type != KeyType::quantity)
+      throw InputError(fmt::format("--ladder {}: a {} key; allowed: a number (an integer count such as cfd.mesh.cells, or a tolerance or step such as pbm.solver.rtol)",
+                                   l.v.key, l.spec->type == KeyType::string ? "string" : "non-numeric"));
+    if (l.v.values.size() < 2) throw InputError(fmt::format("--ladder {}: one value; allowed: two or more (three for an observed order)", l.v.key));
+    for (const auto& o : lads) {
+      if (o.v.key == l.v.key) throw InputError(fmt::format("--ladder {}: the key is given twice", l.v.key));
+      if (o.v.values.size() != l.v.values.size())
+        throw InputError(fmt::format("--ladder {}: {} values, --ladder {} has {}; allowed: ladders of equal length (they are zipped)", l.v.key, l.v.values.size(),
+                                     o.v.key, o.v.values.size()));
+    }
+    lads.push_back(std::move(l));
+  }
+  std::string label;  // the keys, as the summary names the setting
+  for (const auto& l : lads) label += (label.empty() ? "" : " x ") + l.v.key;
   if (!(s.target > 0.0 && s.target < 1.0)) throw InputError(fmt::format("--target {:g}; allowed: 0 < target < 1 (a relative error)", s.target));
   struct Rung {
-    std::string text, si;
-    double h = 0.0;
+    std::string si;
+    double h = 1.0;
     std::vector<std::string> sets;
   };
   const Case base = Case::from_file(s.case_file);  // read once; each run is it with its overrides
   std::vector<Rung> rungs;
-  for (const auto& v : lad.values) {
+  for (std::size_t i = 0; i < lads[0].v.values.size(); ++i) {
     Rung r;
-    r.text = v;
     r.sets = s.sets;
-    r.sets.push_back(lad.key + "=" + v);
+    for (const auto& l : lads) r.sets.push_back(l.v.key + "=" + l.v.values[i]);
     const Case c = Case::from_string(base.text(), base.source(), r.sets);
-    check_case(c, true, true);
-    const double x = count ? static_cast<double>(c.integer(lad.key)) : spec->type == KeyType::real ? c.real(lad.key) : c.quantity(lad.key);
-    if (!(x > 0.0)) throw InputError(fmt::format("--ladder {}: {} = {:g}; allowed: > 0", lad.key, lad.key, x));
-    r.si = count ? fmt::format("{}", c.integer(lad.key)) : fmt::format("{:.9g}", x);
-    r.h = count ? 1.0 / x : x;
+    if (s.only_cfd && !c.has("cfd")) throw InputError(fmt::format("{}: --only cfd needs a [cfd] table", c.source()));
+    check_case(c, true, !s.only_cfd);
+    for (const auto& l : lads) {
+      const std::string& key = l.v.key;
+      const double x = l.count ? static_cast<double>(c.integer(key)) : l.spec->type == KeyType::real ? c.real(key) : c.quantity(key);
+      if (!(x > 0.0)) throw InputError(fmt::format("--ladder {}: {} = {:g}; allowed: > 0", key, key, x));
+      r.si += (r.si.empty() ? "" : "x") + (l.count ? fmt::format("{}", c.integer(key)) : fmt::format("{:.9g}", x));
+      if (&l == &lads.front()) r.h = l.count ? 1.0 / x : x;  // the first ladder's resolution; the others follow it
+    }
     rungs.push_back(std::move(r));
   }
   std::sort(rungs.begin(), rungs.end(), [](const Rung& a, const Rung& b) { return a.h > b.h; });  // coarse -> fine
   for (std::size_t k = 1; k < rungs.size(); ++k)
-    if (rungs[k].h == rungs[k - 1].h) throw InputError(fmt::format("--ladder {}: the value {} is given twice", lad.key, rungs[k].si));
+    if (std::abs(rungs[k].h - rungs[k - 1].h) <= 1e-12 * rungs[k].h)
+      throw InputError(fmt::format("--ladder {}: the setting {} is given twice", label, rungs[k].si));
 
   const fs::path dir(opt.out_dir);
   const std::string case_abs = fs::absolute(s.case_file).string();
   std::vector<BatchCase> batch;
   for (std::size_t k = 0; k < rungs.size(); ++k) {
     // the runs without their plots, so that a run's wall time is its computation's
-    BatchCase b{{"run", case_abs, "--out", (dir / "runs" / fmt::format("{}", k + 1)).string(), "-q"}, (dir / "runs" / fmt::format("{}", k + 1)).string(),
+    BatchCase b{{s.only_cfd ? "cfd" : "run", case_abs, "--out", (dir / "runs" / fmt::format("{}", k + 1)).string(), "-q"}, (dir / "runs" / fmt::format("{}", k + 1)).string(),
                 {"HSGSIM_PLOTS=off"}};
     for (const auto& x : rungs[k].sets) {
       b.args.emplace_back("--set");
@@ -100,10 +123,10 @@ int run_study(const StudyOptions& s, const RunOptions& opt) {
   }
   if (!opt.quiet)
     std::printf("hsgsim: study of %s over %zu settings of %s (coarse to fine), %d at a time; outputs in %s\n", case_abs.c_str(), rungs.size(),
-                lad.key.c_str(), s.jobs, opt.out_dir.c_str());
+                label.c_str(), s.jobs, opt.out_dir.c_str());
   const std::vector<BatchResult> res = run_batch(batch, s.jobs, [&](std::size_t k, const BatchResult& r) {
     if (!opt.quiet) {
-      std::printf("hsgsim: %s = %s: %s (%.2f s, %.0f MB)\n", lad.key.c_str(), rungs[k].si.c_str(), read_case_status(batch[k].dir).status.c_str(),
+      std::printf("hsgsim: %s = %s: %s (%.2f s, %.0f MB)\n", label.c_str(), rungs[k].si.c_str(), read_case_status(batch[k].dir).status.c_str(),
                   r.wall_s, r.peak_rss_mb);
       std::fflush(stdout);
     }
@@ -167,7 +190,7 @@ int run_study(const StudyOptions& s, const RunOptions& opt) {
     summary += fmt::format("hsgsim: {}: reference {} = {:.9g}{}; cheapest within {:g}: {}\n", q.name, ref, fref,
                            R.ok ? fmt::format(", observed order {:.3g}{}, GCI of the finest pair {:.3g}", R.order, R.oscillatory ? " (oscillatory)" : "", R.gci_fine)
                                 : (n >= 3 ? fmt::format(" (no observed order: {})", R.why) : std::string()),
-                           s.target, best.empty() ? "none" : fmt::format("{} = {} ({:.2f} s)", lad.key, best, best_wall));
+                           s.target, best.empty() ? "none" : fmt::format("{} = {} ({:.2f} s)", label, best, best_wall));
   }
   write_text_atomically(dir / "study.csv", t);
   (void)run_plot("plot_study.py", {(dir / "study.csv").string()}, {(dir / "study_pareto.png").string()}, opt.quiet);

@@ -1,6 +1,6 @@
 #pragma once
 //! \file pipeline/run/study.hpp
-//! `hsgsim study CASE --ladder KEY=v1,v2,... [--target REL] [-j N] --out DIR`: speed against
+//! `hsgsim study CASE --ladder KEY=v1,v2,... [--ladder ...] [--only cfd] [--target REL] [-j N] --out DIR`: speed against
 //! accuracy. The case runs once per value of KEY (a `hsgsim run` of the same executable, by
 //! argument vector, under DIR/runs/<k>/), each quantity of interest is measured against an
 //! analytic value where the scene has one (the inclined plane's surface velocity: Bagnold),
@@ -12,6 +12,10 @@
 //!
 //! Resolution: a ladder of an integer key (cells, sections, compartments) refines as its
 //! value grows, h = 1/value; of a real or quantity key (rtol, dt_max) as it falls, h = value.
+//! Several --ladder options are zipped (equal lengths: a 2D mesh refined in both directions,
+//! `--ladder cfd.mesh.cells_r=8,16,32 --ladder cfd.mesh.cells_z=24,48,96`; PBM sections with
+//! the ratio that keeps the range), h the first ladder's and the others following it, the
+//! setting written as the values joined by 'x'. `--only cfd` runs just the flow of each setting (`hsgsim cfd`).
 //!
 //! DIR/study.csv: `setting, quantity, value, error, observed_order, gci, wall_s, peak_rss_MB,
 //! reference` (setting in SI; error relative; observed_order and reference the quantity's; gci
@@ -27,7 +31,8 @@ namespace hsgsim::pipeline {
 
 struct StudyOptions {
   std::string case_file;
-  std::string ladder;            //!< "KEY=v1,v2,..."
+  std::vector<std::string> ladders;  //!< "KEY=v1,v2,...", zipped
+  bool only_cfd = false;
   std::vector<std::string> sets;
   double target = 0.01;          //!< relative error
   int jobs = 1;

@@ -94,7 +94,7 @@ HSGSIM_PLOTS=off "$H" run "$small" --out "$OUT/b" -q --max-wall "$limit"; rc=$?
 if [[ $rc -eq 130 && -s $OUT/b/process_checkpoint.h5 ]]; then
   HSGSIM_PLOTS=off "$H" run "$small" --out "$OUT/b" -q --restart "$OUT/b" || fail "--restart: exit $?"
   cmp "$OUT/a/timeline.csv" "$OUT/b/timeline.csv" || fail "the restarted run's timeline differs"
-  diff <(cut -d, -f1-17 "$OUT/a/beta0_by_flow.csv") <(cut -d, -f1-17 "$OUT/b/beta0_by_flow.csv") || fail "the restarted run's flows differ"
+  diff <(cut -d, -f1-19 "$OUT/a/beta0_by_flow.csv") <(cut -d, -f1-19 "$OUT/b/beta0_by_flow.csv") || fail "the restarted run's flows differ"
   echo "restart: stopped at --max-wall $limit s and continued: the same timeline"
 else
   echo "note: --max-wall $limit s gave exit $rc (the run was too fast to stop mid-way); comparing a second run instead"
@@ -130,6 +130,30 @@ assert abs(l1 / 6e-3 - 1) < 1e-6, l1
 assert abs((s1 - s0) / 6e-3 - 1) < 1e-6, (s0, s1)
 print(f"nuclei: liquid {l1:.9g} kg, solid gained {s1 - s0:.9g} kg (exact 6e-3 each)")
 PY
+# the wet restitution from the viscous Stokes number (Ennis et al. 1991): each flow's e is the
+# formula's at its granules and the previous flow's Theta, with the smooth floor where pairs stick
+sed -e 's/^restitution        = \[0.9, 0.8, 0.65, 0.5\].*$//' -e 's/^\[process.wetting\]/[process.wetting.stokes]\nbinder_viscosity = "20 mPa s"\nasperity = "1 um"\n\n&/' "$small" > "$OUT/stokes.toml"
+HSGSIM_PLOTS=off "$H" run "$OUT/stokes.toml" --out "$OUT/st" -q || fail "stokes: exit $?"
+/usr/bin/python3 - "$OUT/st/beta0_by_flow.csv" <<'PY' || fail "the Stokes restitution is not Ennis' formula"
+import csv, math, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+mu, ha, f, e0, rl = 0.02, 1e-6, 0.3, 0.9, 1000.0
+wet = 0
+for prev, r in zip(rows, rows[1:]):
+    d, rho, ls, th = float(r["diameter_m"]), float(r["density_kg_m3"]), float(r["liquid_solid_ratio"]), float(prev["mean_theta_m2_s2"])
+    h = ls / (1 + ls) * rho * d / (6 * rl)
+    e = e0
+    if h > ha:
+        st = 4 * rho * d * 4 * math.sqrt(th / math.pi) / (9 * mu)
+        crit = (1 + 1 / e0) * math.log(h / ha)
+        assert abs(float(r["stokes_number"]) / st - 1) < 1e-6 and abs(float(r["critical_stokes_number"]) / crit - 1) < 1e-6, (r, st, crit)
+        ew = e0 * (1 - crit / st)
+        e = min(e0, f + 0.1 * f * math.log1p(math.exp((ew - f) / (0.1 * f))))
+        wet += 1
+    assert abs(float(r["restitution"]) - e) < 1e-7, (r["flow"], r["restitution"], e)
+assert wet >= 2, wet
+print(f"stokes: {wet} wet flows, e = {', '.join(r['restitution'][:5] for r in rows)}")
+PY
 # a sweep of processes, serial and under mpirun with 2 ranks: the same table
 HSGSIM_PLOTS=off "$H" sweep "$small" -q -j 2 --out "$OUT/sw" --vary 'cfd.disc_impeller.speed="600 rpm","800 rpm"' || fail "sweep of a process: exit $?"
 awk -F, 'NR > 1 && ($3 != "complete" || $4 == "" || $6 == "" || $8 == "") { exit 1 }' "$OUT/sw/sweep.csv" || fail "sweep.csv of a process: $(cat "$OUT/sw/sweep.csv")"
@@ -156,6 +180,8 @@ bad "allowed: rewetting, nuclei" 's/^liquid_as   = "rewetting"/liquid_as = "spra
 bad "unknown mechanism 'breakage'" 's/^mechanisms = \[\]/mechanisms = ["breakage"]/'
 bad "pbm.time" 's/^\[pbm.aggregation\]/[pbm.time]\nend = "1 min"\n\n[pbm.aggregation]/'
 bad "one value per row" 's/^restitution        = \[0.9, 0.8, 0.65, 0.5\]/restitution = [0.9, 0.8]/'
+bad "not both" 's/^\[process.wetting\]/[process.wetting.stokes]\n\n&/'
+bad "allowed: floor < material.restitution" 's/^restitution        = \[0.9, 0.8, 0.65, 0.5\].*$//;s/^\[process.wetting\]/[process.wetting.stokes]\nfloor = 0.95\n\n&/'
 bad "process.stages[1].name" 's/^name        = "liquid addition"/name = "a\/b"/'
 bad "no such file" 's/^mechanisms = \[\]/mechanisms = []\nsnapshot = "nowhere.vtu"/'
 expect 2 "process checkpoint" -- "$H" run "$small" --out "$OUT/c" -q --restart "$OUT/a/flows"

@@ -23,6 +23,13 @@ row=$(grep '^200,torque_N_m' "$OUT/c/study.csv") || fail "no 200-cell torque row
 num_in "$(echo "$row" | cut -d, -f5)" 1.8 2.1 || fail "observed order of the torque: $row"
 num_in "$(echo "$row" | cut -d, -f4)" 0 2e-4 || fail "error of the 200-cell torque: $row"
 
+# zipped ladders: a second key that follows the first (here held at the case's value) names the
+# setting with both values and leaves the numbers those of the one-key study
+"$H" study "$CASES/couette_savage_sayed.toml" -q --out "$OUT/z" --ladder cfd.mesh.cells=200,100,50 --ladder cfd.couette.mean_alpha=0.5,0.5,0.5 \
+  || fail "zipped study: exit $?"
+zrow=$(grep '^200x0.5,torque_N_m' "$OUT/z/study.csv") || fail "no 200x0.5 torque row: $(cat "$OUT/z/study.csv")"
+[[ $(echo "$zrow" | cut -d, -f3) == $(echo "$row" | cut -d, -f3) ]] || fail "the zipped study's torque differs: $zrow vs $row"
+
 expect2() {
   local frag=$1; shift
   local err; err=$("$H" "$@" 2>&1 >/dev/null); local rc=$?
@@ -31,6 +38,9 @@ expect2() {
 expect2 "allowed: a number" study "$CASES/couette_savage_sayed.toml" --out "$OUT/bad" --ladder 'cfd.models.viscosity="gidaspow","syamlal"'
 expect2 "allowed: two or more" study "$CASES/couette_savage_sayed.toml" --out "$OUT/bad" --ladder cfd.mesh.cells=50
 expect2 "given twice" study "$CASES/couette_savage_sayed.toml" --out "$OUT/bad" --ladder cfd.mesh.cells=50,50
+expect2 "allowed: ladders of equal length" study "$CASES/couette_savage_sayed.toml" --out "$OUT/bad" --ladder cfd.mesh.cells=50,100 --ladder cfd.couette.mean_alpha=0.5,0.51,0.52
+expect2 "the key is given twice" study "$CASES/couette_savage_sayed.toml" --out "$OUT/bad" --ladder cfd.mesh.cells=50,100 --ladder cfd.mesh.cells=25,50
+expect2 "not in {cfd}" study "$CASES/couette_savage_sayed.toml" --out "$OUT/bad" --ladder cfd.mesh.cells=50,100 --only pbm
 expect2 "--target" study "$CASES/couette_savage_sayed.toml" --out "$OUT/bad" --ladder cfd.mesh.cells=50,100 --target 2
 expect2 "cfd.mesh.cells" study "$CASES/couette_savage_sayed.toml" --out "$OUT/bad" --ladder cfd.mesh.cells=50,1
 [[ -e $OUT/bad ]] && fail "a rejected study left $OUT/bad"

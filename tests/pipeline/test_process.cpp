@@ -1,6 +1,7 @@
 // The process's pieces: the population placed into a new network keeps every section's
 // number, and each compartment gets its share of the solids; the wetting tables interpolate.
 #include <cmath>
+#include <numbers>
 #include <numeric>
 
 #include <gtest/gtest.h>
@@ -57,6 +58,46 @@ TEST(Process, WettingColumnIsLinearBetweenRowsAndConstantBeyond) {
   EXPECT_DOUBLE_EQ(e.at(5.0, 0.3), 0.5);
   const WettingColumn none;
   EXPECT_DOUBLE_EQ(none.at(0.1, 0.3), 0.3);
+}
+
+// Ennis et al. 1991 by hand: e_dry 0.9, 1 mm granules of 1400 kg/m3 at L/S 0.15 (h = 30.4 um over
+// 1 um asperities), Theta 0.04 m2/s2 (u0 = 4 sqrt(Theta/pi) = 0.4514 m/s)
+TEST(Process, StokesRestitutionIsEnnisAndItsFloorSmooth) {
+  StokesWetting w;
+  w.on = true;
+  w.asperity = 1e-6;
+  w.liquid_density = 1000.0;
+  w.floor = 0.3;
+  const double h = 0.15 / 1.15 * 1400.0 * 1e-3 / 6000.0, u0 = 4.0 * std::sqrt(0.04 / std::numbers::pi);
+  const double crit = (1.0 + 1.0 / 0.9) * std::log(h / 1e-6);
+  for (double mu : {1e-3, 1e-2}) {  // water: barely wetter than dry; 10 mPa s: a third lost
+    w.viscosity = mu;
+    const StokesRestitution r = stokes_restitution(w, 0.9, 1e-3, 1400.0, 0.15, 0.04);
+    const double st = 4.0 * 1400.0 * 1e-3 * u0 / (9.0 * mu);
+    EXPECT_NEAR(r.stokes / st, 1.0, 1e-12);
+    EXPECT_NEAR(r.critical / crit, 1.0, 1e-12);
+    EXPECT_NEAR(r.e_wet, 0.9 * (1.0 - crit / st), 1e-12);
+    EXPECT_NEAR(r.e, r.e_wet, 1e-6);  // far above the floor: the floor does not act (w e^-12 at 10 mPa s)
+  }
+  w.viscosity = 5e-2;  // St 5.6 < St* 7.2: the pairs stick; the floor holds e at f
+  const StokesRestitution stick = stokes_restitution(w, 0.9, 1e-3, 1400.0, 0.15, 0.04);
+  EXPECT_LT(stick.e_wet, 0.0);
+  EXPECT_NEAR(stick.e, 0.3, 1e-6);
+  // smooth: at e_wet = f, e = f + (f/10) ln 2; continuous and increasing through it
+  double last = 0.3;
+  for (double mu = 6e-2; mu > 5e-3; mu *= 0.98) {  // St 4.7 .. 56: through the floor
+    w.viscosity = mu;
+    const StokesRestitution r = stokes_restitution(w, 0.9, 1e-3, 1400.0, 0.15, 0.04);
+    EXPECT_GE(r.e, 0.3);
+    EXPECT_GE(r.e, r.e_wet);
+    EXPECT_GE(r.e, last);
+    EXPECT_LT(r.e - last, 0.05);
+    last = r.e;
+  }
+  // dry, or a layer thinner than the asperities, or no Theta yet: e_dry
+  EXPECT_EQ(stokes_restitution(w, 0.9, 1e-3, 1400.0, 0.0, 0.04).e, 0.9);
+  EXPECT_EQ(stokes_restitution(w, 0.9, 1e-3, 1400.0, 1e-4, 0.04).e, 0.9);  // h = 0.02 um
+  EXPECT_EQ(stokes_restitution(w, 0.9, 1e-3, 1400.0, 0.15, 0.0).e, 0.9);
 }
 
 TEST(Process, StageKeysAreCheckedWithTheirPlace) {

@@ -30,6 +30,9 @@ TEST(Units, TheIssueExamples) {
   expect("5 g", 5e-3, Dimension{{1, 0, 0}});
   expect("2e8 1/(m3 s)", 2e8, Dimension{{0, -3, -1}});
   expect("3 um", 3e-6, Dimension{{0, 1, 0}});
+  expect("50 mPa s", 0.05, Dimension{{1, -1, -1}});  // viscosities: mPa s and centipoise
+  expect("50 cP", 0.05, Dimension{{1, -1, -1}});
+  expect("1.8e-5 Pa s", 1.8e-5, Dimension{{1, -1, -1}});
 }
 
 TEST(Units, RejectsNonsense) {
