@@ -3,15 +3,20 @@
 //    initial guess) and the Savage-Sayed case (mean alpha 0.5, dense frictional plug,
 //    continuation), and the Savage-Sayed case at 50 .. 400 cells; counters give the Newton
 //    iterations, continuation steps and the torque.
-//  - the transient two-fluid solver: one time step of the disc impeller at 800 rpm (after
-//    0.1 s of flow from rest, so the bed is in motion) and of the 2D annular Couette cell
-//    (after 0.1 s), each at three mesh sizes; counter us_per_cell_step.
+//  - the transient two-fluid solver: one time step of the disc impeller at 800 rpm and of the
+//    2D annular Couette cell (after 50 untimed steps from rest), each at six mesh sizes from
+//    512 to 200k cells, with the direct and the multigrid pressure solver side by side;
+//    counters us_per_cell_step, BiCGSTAB and pressure iterations, peak RSS per cell.
+//    The step's cost at a size: --benchmark_filter='DiscImpellerStep/64/'.
 #include <numbers>
+
+#include <sys/resource.h>
 
 #include <benchmark/benchmark.h>
 
 #include "cfd/scenes/couette.hpp"
 #include "cfd/scenes/disc_impeller.hpp"
+#include "cfd/solver/struct_poisson.hpp"
 #include "cfd/solver/twofluid2d.hpp"
 
 using namespace hsgsim::cfd;
@@ -58,21 +63,40 @@ BENCHMARK(BM_CouetteAnnular200Dilute)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CouetteAnnularSavageSayed)->Arg(50)->Arg(100)->Arg(200)->Arg(400)->Unit(benchmark::kMillisecond);
 
 namespace {
-// times solver steps; the setup's first 0.1 s are not timed
-void time_steps(benchmark::State& st, const TwoFluidSpec& sp, const TwoFluidState& s0, int cells) {
+// peak resident memory of the process so far [bytes] (Linux: ru_maxrss in kB)
+double peak_rss_bytes() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return 1024.0 * static_cast<double>(u.ru_maxrss);
+}
+
+// times solver steps after kWarmSteps untimed ones (the same count at every size: a 0.1 s
+// spin-up, as before, would take hours at 200k cells); argument 1 picks the pressure solver
+constexpr int kWarmSteps = 50;
+void time_steps(benchmark::State& st, TwoFluidSpec sp, const TwoFluidState& s0, int cells) {
+  sp.pressure_solver = st.range(1) == 1 ? PressureSolver::multigrid : PressureSolver::direct;
+  if (sp.pressure_solver == PressureSolver::multigrid && !StructPoisson::available()) {
+    st.SkipWithError("this build has no hypre");
+    return;
+  }
   TwoFluid2D warm(sp, s0);
-  while (warm.state().time < 0.1) (void)warm.step(0.1);
+  for (int k = 0; k < kWarmSteps; ++k) (void)warm.step(1e9);
   TwoFluid2D solver(sp, warm.state());
-  double iterations = 0.0;
+  double iterations = 0.0, pressure = 0.0, fallbacks = 0.0;
   for (auto _ : st) {
     const StepReport r = solver.step(1e9);
     iterations += r.linear_iterations;
+    pressure += r.pressure_iterations;
+    fallbacks += r.direct_solves;
     benchmark::DoNotOptimize(r);
   }
   st.counters["linear_iterations"] = benchmark::Counter(iterations, benchmark::Counter::kAvgIterations);
+  st.counters["pressure_iterations"] = benchmark::Counter(pressure, benchmark::Counter::kAvgIterations);
+  st.counters["direct_fallbacks"] = fallbacks;
   st.counters["us_per_cell_step"] = benchmark::Counter(static_cast<double>(st.iterations()) * cells * 1e-6,
                                                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   st.counters["cells"] = cells;
+  st.counters["peak_rss_B_per_cell"] = peak_rss_bytes() / cells;  // the process's peak: meaningful for the largest size run so far
 }
 }  // namespace
 
@@ -113,7 +137,9 @@ void BM_Couette2DStep(benchmark::State& st) {
   time_steps(st, sp, TwoFluid2D::at_rest(sp, std::vector<double>(static_cast<std::size_t>(g.cells()), 0.3), 1e-3), g.cells());
 }
 
-BENCHMARK(BM_DiscImpellerStep)->Arg(8)->Arg(16)->Arg(32)->Arg(64)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Couette2DStep)->Arg(20)->Arg(40)->Arg(80)->Arg(160)->Unit(benchmark::kMillisecond);
+// six sizes from 512 to 200k cells (disc: cells_r x 2 cells_r; Couette: nr x nr/4), each with
+// the direct (0) and the multigrid (1) pressure solver side by side
+BENCHMARK(BM_DiscImpellerStep)->ArgsProduct({{16, 32, 64, 128, 256, 316}, {0, 1}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Couette2DStep)->ArgsProduct({{45, 90, 180, 360, 720, 894}, {0, 1}})->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -14,7 +14,21 @@ add_library(hsgsim_cfd
   models/closures.cpp
   solver/newton.cpp solver/linear.cpp solver/energy2d.cpp solver/swirl2d.cpp solver/momentum2d.cpp solver/transport2d.cpp solver/twofluid2d.cpp
   solver/twofluid2d_alpha.cpp solver/twofluid2d_closures.cpp solver/twofluid2d_swirl.cpp solver/twofluid2d_momentum.cpp
-  solver/twofluid2d_pressure.cpp solver/twofluid2d_energy.cpp solver/twofluid2d_checks.cpp
+  solver/twofluid2d_pressure.cpp solver/twofluid2d_energy.cpp solver/twofluid2d_checks.cpp solver/struct_poisson.cpp
   scenes/couette.cpp scenes/inclined_plane.cpp scenes/uniform.cpp scenes/transient.cpp scenes/disc_impeller.cpp)
 target_include_directories(hsgsim_cfd PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hsgsim_cfd PUBLIC Eigen3::Eigen fmt::fmt PRIVATE hsgsim_warnings)
+
+# hypre (Debian's libhypre-dev, built with Open MPI): the structured multigrid of the pressure
+# correction (cfd/solver/struct_poisson.hpp). Without it the direct solver is the only one.
+find_path(HYPRE_INCLUDE_DIR HYPRE_struct_ls.h PATH_SUFFIXES hypre)
+find_library(HYPRE_LIBRARY HYPRE)
+find_package(MPI COMPONENTS C QUIET)
+if(HYPRE_INCLUDE_DIR AND HYPRE_LIBRARY AND MPI_C_FOUND)
+  message(STATUS "hsgsim: hypre ${HYPRE_LIBRARY} (multigrid pressure solver)")
+  target_include_directories(hsgsim_cfd SYSTEM PRIVATE ${HYPRE_INCLUDE_DIR})
+  target_link_libraries(hsgsim_cfd PRIVATE ${HYPRE_LIBRARY} MPI::MPI_C)
+  target_compile_definitions(hsgsim_cfd PRIVATE HSGSIM_HAVE_HYPRE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+else()
+  message(STATUS "hsgsim: no hypre (libhypre-dev) or MPI: the pressure correction has the direct solver only")
+endif()

@@ -7,7 +7,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev
-  libsundials-dev
+  libsundials-dev libhypre-dev libopenmpi-dev openmpi-bin
   libhdf5-dev
   libmetis-dev
   libvtk9-dev

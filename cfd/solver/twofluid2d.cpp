@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "cfd/solver/struct_poisson.hpp"
 #include "cfd/solver/twofluid2d_stages.hpp"
 
 namespace hsgsim::cfd {
@@ -33,6 +34,9 @@ void TwoFluidSpec::validate() const {
   range("dt_growth", dt_growth, 1.0 - 1e-15, 10.0);
   range("alpha_floor", alpha_floor, 0.0, 1e-2);
   range("packing_band", packing_band, 0.0, 0.1);
+  range("pressure_tolerance", pressure_tolerance, 0.0, 1e-3);
+  if (pressure_solver == PressureSolver::multigrid && !StructPoisson::available())
+    throw std::invalid_argument("two-fluid solver: the multigrid pressure solver needs hypre (libhypre-dev) at build time; this build has none; allowed: direct");
   if (!(gravity >= 0.0) || !std::isfinite(gravity))
     throw std::invalid_argument(fmt::format("two-fluid solver: gravity = {} m/s2; allowed: >= 0 (along -y)", gravity));
   if (!(gas.density > 0.0) || !(gas.viscosity > 0.0))

@@ -71,6 +71,7 @@ struct TwoFluidCache;  // cfd/solver/twofluid2d_stages.hpp
 }
 
 enum class BoundaryKind { wall, axis, open };
+enum class PressureSolver { direct, multigrid };
 
 //! The in-plane velocity at the centre of cell (i, j) from the staggered face arrays (u at
 //! the x-faces, index j (nx + 1) + i; v at the y-faces, index j nx + i): the means of the
@@ -107,6 +108,11 @@ struct TwoFluidSpec {
   //! BDF2 (variable step) for the inertia of the swirl and the in-plane momentum; alpha
   //! (explicit) and Theta (backward Euler, so that Theta > 0 stays guaranteed) stay first order.
   bool bdf2 = false;
+  //! The pressure correction's linear solver: direct (Eigen's sparse LDLT, symbolic part once) or
+  //! multigrid (hypre's PFMG-preconditioned CG, cfd/solver/struct_poisson.hpp; needs a build
+  //! with hypre), to a relative residual of pressure_tolerance.
+  PressureSolver pressure_solver = PressureSolver::direct;
+  double pressure_tolerance = 1e-10;
   //! torque-fitted wall: ds/dt = (T - T_measured) / (|T_measured| slip_response), s in [0, 0.999]
   //! (where it stops at a bound the measured torque is out of reach: StepReport::slip_saturated)
   double slip_response = 0.05;  //!< [s]
@@ -145,6 +151,7 @@ struct StepReport {
   bool slip_saturated = false;     //!< s held at 0 or 0.999
   int direct_solves = 0;           //!< linear solves where BiCGSTAB + ILU(0) failed and a sparse LU took over
   int linear_iterations = 0;       //!< BiCGSTAB iterations of the step's solves (swirl, momentum of both phases, Theta)
+  int pressure_iterations = 0;     //!< multigrid-CG iterations of the pressure correction (0: direct)
   std::string limit;               //!< what limited dt: cfl, acoustic, packing, positivity, growth, dt_max
 };
 

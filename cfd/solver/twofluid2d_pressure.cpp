@@ -130,21 +130,33 @@ void correct_pressure(StepContext& C) {
       sink.add(0, 0, cmax);
     }
   });
-  // the pattern of the pressure Laplacian is the same every step: its ordering and symbolic
-  // factorisation are computed once
   const RowMatrix& Lr = PC.matrix();
-  Eigen::SparseMatrix<double>& Lp = W.pressure_matrix;
-  auto& ldlt = W.pressure;
-  if (W.pressure_pattern.rebuilt() || Lp.nonZeros() != Lr.nonZeros()) {
-    Lp = Lr;
-    ldlt.analyzePattern(Lp);
-  } else {
-    std::copy(Lr.valuePtr(), Lr.valuePtr() + Lr.nonZeros(), Lp.valuePtr());  // symmetric: row- and column-major arrays agree
-  }
-  ldlt.factorize(Lp);
-  if (ldlt.info() != Eigen::Success) throw TwoFluidFailure(fmt::format("pressure correction: singular system at t = {} s", o.time + dt));
   Eigen::VectorXd& pc = W.pc;
-  pc = ldlt.solve(rhs);
+  bool solved = false;
+  if (C.sp.pressure_solver == PressureSolver::multigrid) {
+    if (!W.pressure_mg) W.pressure_mg = std::make_unique<StructPoisson>(nx, ny);
+    W.pressure_mg->tolerance = C.sp.pressure_tolerance;
+    pc.setZero(n);  // a correction: from zero
+    solved = W.pressure_mg->solve(Lr, rhs, pc);
+    C.rep.pressure_iterations = W.pressure_mg->iterations();
+    if (!solved) ++C.rep.direct_solves;  // counted like the other systems' fallbacks
+  }
+  if (!solved) {
+    // the pattern of the pressure Laplacian is the same every step: its ordering and symbolic
+    // factorisation are computed once
+    Eigen::SparseMatrix<double>& Lp = W.pressure_matrix;
+    auto& ldlt = W.pressure;
+    if (W.pressure_pattern.rebuilt() || Lp.nonZeros() != Lr.nonZeros() || !W.pressure_analysed) {
+      Lp = Lr;
+      ldlt.analyzePattern(Lp);
+      W.pressure_analysed = true;
+    } else {
+      std::copy(Lr.valuePtr(), Lr.valuePtr() + Lr.nonZeros(), Lp.valuePtr());  // symmetric: row- and column-major arrays agree
+    }
+    ldlt.factorize(Lp);
+    if (ldlt.info() != Eigen::Success) throw TwoFluidFailure(fmt::format("pressure correction: singular system at t = {} s", o.time + dt));
+    pc = ldlt.solve(rhs);
+  }
   for (std::size_t c = 0; c < un; ++c) s.p[c] = o.p[c] + pc(static_cast<Eigen::Index>(c));
   // corrected velocities and fluxes (the total volume flux of each face is kept; the solids
   // part is re-evaluated upwind of the corrected solids velocity)

@@ -7,12 +7,14 @@
 
 #include <array>
 #include <cstddef>
+#include <memory>
 #include <vector>
 
 #include <Eigen/SparseCholesky>
 
 #include "cfd/solver/energy2d.hpp"
 #include "cfd/solver/linear.hpp"
+#include "cfd/solver/struct_poisson.hpp"
 #include "cfd/solver/momentum2d.hpp"
 #include "cfd/solver/sparsity.hpp"
 #include "cfd/solver/swirl2d.hpp"
@@ -68,6 +70,8 @@ struct TwoFluidCache {
   SparsityCache pressure_pattern;
   Eigen::SparseMatrix<double> pressure_matrix;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> pressure;
+  bool pressure_analysed = false;  // the LDLT's symbolic part exists (a multigrid run may never need it)
+  std::unique_ptr<StructPoisson> pressure_mg;  // the multigrid alternative (made at its first use)
   SparsityCache swirl, energy;
   std::array<SparsityCache, 2> momentum;  // solids, gas
   LinearSolver swirl_solver, energy_solver;
