@@ -79,9 +79,13 @@ void time_steps(benchmark::State& st, TwoFluidSpec sp, const TwoFluidState& s0, 
     st.SkipWithError("this build has no hypre");
     return;
   }
-  TwoFluid2D warm(sp, s0);
-  for (int k = 0; k < kWarmSteps; ++k) (void)warm.step(1e9);
-  TwoFluid2D solver(sp, warm.state());
+  TwoFluidState started;
+  {  // the warm-up's solver is gone before the timed one is made (one solver's memory at a time)
+    TwoFluid2D warm(sp, s0);
+    for (int k = 0; k < kWarmSteps; ++k) (void)warm.step(1e9);
+    started = warm.state();
+  }
+  TwoFluid2D solver(sp, started);
   double iterations = 0.0, pressure = 0.0, fallbacks = 0.0;
   for (auto _ : st) {
     const StepReport r = solver.step(1e9);

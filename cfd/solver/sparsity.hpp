@@ -91,6 +91,7 @@ class SparsityCache {
       return false;
     }
     build(t_, n_);
+    Triplets().swap(t_);  // the pattern is recorded: the triplet buffer (16 B a term, a quarter of a step's memory) is given back
     return true;
   }
 

@@ -153,6 +153,8 @@ void Case::validate_table(const toml::table& t, const std::string& prefix) const
     const std::string path = prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
     const KeySpec* k = find_key(path);
     if (!k) {
+      if (const std::string to = renamed_key(path); !to.empty())
+        throw error_at(&value, path, fmt::format("this key has moved to its model's table; allowed: {}", to));
       throw error_at(&value, path, fmt::format("unknown key; did you mean '{}'? (`hsgsim schema` lists every key)", nearest_key(path)));
     }
     if (k->type == KeyType::table) {

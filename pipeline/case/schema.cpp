@@ -132,10 +132,13 @@ void add_cfd_keys(std::vector<KeySpec>& s) {
   add(num("cfd.viscosity.khain_meerson.alpha_star_max", KeyType::real, "0.6", 0.6, 0, true, 1, true, "a*_max, where the shear viscosity diverges; below material.packing_limit."));
   add(other("cfd.friction", KeyType::table, "Frictional pressure law and its regularisation."));
   add(str("cfd.friction.pressure_law", "johnson-jackson", cfd::friction_pressure_laws(), "johnson-jackson: Fr (a - a_min)^p / (a_max - a)^q; power: Fr / (a_max - a)^n (thesis Eq. 7.15)."));
-  add(q("cfd.friction.fr", "Pa", "0.05 Pa (johnson-jackson), 8e-60 Pa (power)", std::nullopt, 0, false, "Fr."));
-  add(num("cfd.friction.n", KeyType::real, "40", 40.0, 0, true, 100, false, "Exponent n of the power law."));
-  add(num("cfd.friction.p", KeyType::real, "2", 2.0, 1, false, 20, false, "Exponent p of the Johnson-Jackson law."));
-  add(num("cfd.friction.q", KeyType::real, "5", 5.0, 0, true, 100, false, "Exponent q of the Johnson-Jackson law."));
+  add(other("cfd.friction.johnson_jackson", KeyType::table, "pressure_law = johnson-jackson: N_f = Fr (a - a_min)^p / (a_max - a)^q (Johnson & Jackson 1987; cfd/models/friction/johnson_jackson)."));
+  add(q("cfd.friction.johnson_jackson.fr", "Pa", "0.05 Pa", 0.05, 0, false, "Fr."));
+  add(num("cfd.friction.johnson_jackson.p", KeyType::real, "2", 2.0, 1, false, 20, false, "Exponent p."));
+  add(num("cfd.friction.johnson_jackson.q", KeyType::real, "5", 5.0, 0, true, 100, false, "Exponent q."));
+  add(other("cfd.friction.power", KeyType::table, "pressure_law = power: N_f = Fr / (a_max - a)^n (thesis Eq. 7.15)."));
+  add(q("cfd.friction.power.fr", "Pa", "8e-60 Pa", 8e-60, 0, false, "Fr."));
+  add(num("cfd.friction.power.n", KeyType::real, "40", 40.0, 0, true, 100, false, "Exponent n."));
   add(q("cfd.friction.shear_floor", "1/s", "1 % of the scene's shear rate", std::nullopt, 0, true, "Smooth floor in mu_f = N_f sin(phi)/sqrt(shear^2 + floor^2) (reported with the results)."));
   add(num("cfd.friction.regularisation", KeyType::real, "1e-3", 1e-3, 0, true, 0.1, true, "Width below packing_limit above which N_f continues along its tangent (C1, reported)."));
   add(other("cfd.rheology", KeyType::table, "Parameters of the rheologies (cfd/models/rheology/)."));
@@ -369,6 +372,18 @@ std::string nearest_key(const std::string& path_in) {
     if (d < bd) { bd = d; best = k.path; }
   }
   return best;
+}
+
+std::string renamed_key(const std::string& path) {
+  // keys that moved to their model's table (issue 12: a model's parameters beside its file)
+  static const std::pair<const char*, const char*> moved[] = {
+      {"cfd.friction.fr", "cfd.friction.johnson_jackson.fr or cfd.friction.power.fr (the case's pressure_law's)"},
+      {"cfd.friction.p", "cfd.friction.johnson_jackson.p"},
+      {"cfd.friction.q", "cfd.friction.johnson_jackson.q"},
+      {"cfd.friction.n", "cfd.friction.power.n"}};
+  for (const auto& [from, to] : moved)
+    if (path == from) return to;
+  return {};
 }
 
 std::string range_text(const KeySpec& k) {

@@ -44,6 +44,8 @@ const std::vector<KeySpec>& schema();
 const KeySpec* find_key(const std::string& path);
 //! The declared path nearest to `path` (edit distance), for "did you mean".
 std::string nearest_key(const std::string& path);
+//! Where a key that moved now lives ("" if it did not move).
+[[nodiscard]] std::string renamed_key(const std::string& path);
 //! The allowed range of a numeric key as text: "> 0", "[1, 4096]", ...
 std::string range_text(const KeySpec& k);
 //! The schema as a markdown table (`hsgsim schema`).

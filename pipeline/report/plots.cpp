@@ -81,6 +81,10 @@ int start_child(const std::vector<std::string>& argv, const std::string& log, st
   for (char** e = environ; *e; ++e) {
     const std::string_view var(*e);
     const auto name = var.substr(0, var.find('=') + 1);
+    // a child is a program of its own, not a rank of the job this one may belong to (hsgsim
+    // sweep under mpirun): without the launcher's variables, a child that starts MPI (hypre's
+    // multigrid) starts it as a singleton instead of joining the parent's job
+    if (name.starts_with("OMPI_") || name.starts_with("PMIX_") || name.starts_with("PMI_")) continue;
     if (std::none_of(env.begin(), env.end(), [&](const std::string& x) { return x.rfind(name, 0) == 0; })) envp.push_back(*e);
   }
   for (const auto& x : env) envp.push_back(const_cast<char*>(x.c_str()));

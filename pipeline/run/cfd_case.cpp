@@ -458,7 +458,8 @@ void check_scales(const Case& c, const CfdSetup& s) {
       {"cfd.gas.density", dflt("cfd.gas.density", 1.2), [](Derived& y, double m) { y.gas.density = m; }},
       {"cfd.gas.viscosity", dflt("cfd.gas.viscosity", 1.8e-5), [](Derived& y, double m) { y.gas.viscosity = m; }},
       {"cfd.friction.shear_floor", floor_moderate, [](Derived& y, double) { y.floor_default = true; }},
-      {"cfd.friction.fr", -1.0, [](Derived& y, double) { y.mc.friction_params.fr = -1.0; }},  // < 0: the law's default
+      {s.models.friction_params.pressure_law == "power" ? "cfd.friction.power.fr" : "cfd.friction.johnson_jackson.fr", -1.0,
+       [](Derived& y, double) { y.mc.friction_params.fr = -1.0; }},  // < 0: the law's default
       {"cfd.beta0.mean_mass", 0.0, [](Derived& y, double) { y.mean_mass = 0.0; }}};
   suspects.insert(suspects.begin(), common.begin(), common.end());
   check_derived(c, x, suspects);
@@ -520,10 +521,15 @@ CfdSetup cfd_setup(const Case& c) {
                   fmt::format("mu_2 = {:g} must exceed mu_s = {:g} (the friction rises with I)", rp.mu_i.mu_2, rp.mu_i.mu_s));
   cfd::FrictionParams& fp = mc.friction_params;
   fp.pressure_law = c.string("cfd.friction.pressure_law");
-  if (c.has("cfd.friction.fr")) fp.fr = c.quantity("cfd.friction.fr");
-  fp.n = c.real("cfd.friction.n");
-  fp.p = c.real("cfd.friction.p");
-  fp.q = c.real("cfd.friction.q");
+  const bool power = fp.pressure_law == "power";
+  for (const char* t : {"cfd.friction.johnson_jackson", "cfd.friction.power"})
+    if (c.has(t) && (std::string(t) == "cfd.friction.power") != power)
+      throw c.error(t, fmt::format("the parameters of another pressure law; the case's is cfd.friction.pressure_law = \"{}\"; allowed: [{}]", fp.pressure_law,
+                                   power ? "cfd.friction.power" : "cfd.friction.johnson_jackson"));
+  fp.fr = power ? c.quantity("cfd.friction.power.fr") : c.quantity("cfd.friction.johnson_jackson.fr");
+  fp.n = c.real("cfd.friction.power.n");
+  fp.p = c.real("cfd.friction.johnson_jackson.p");
+  fp.q = c.real("cfd.friction.johnson_jackson.q");
   fp.width = c.real("cfd.friction.regularisation");
   s.shear_floor_default = !c.has("cfd.friction.shear_floor");
   const Beta0Keys b0 = beta0_keys(c, "cfd.beta0.efficiency", "cfd.beta0.mean_mass");

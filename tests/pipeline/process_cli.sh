@@ -132,12 +132,12 @@ print(f"nuclei: liquid {l1:.9g} kg, solid gained {s1 - s0:.9g} kg (exact 6e-3 ea
 PY
 # the wet restitution from the viscous Stokes number (Ennis et al. 1991): each flow's e is the
 # formula's at its granules and the previous flow's Theta, with the smooth floor where pairs stick
-sed -e 's/^restitution        = \[0.9, 0.8, 0.65, 0.5\].*$//' -e 's/^\[process.wetting\]/[process.wetting.stokes]\nbinder_viscosity = "20 mPa s"\nasperity = "1 um"\n\n&/' "$small" > "$OUT/stokes.toml"
+sed -e 's/^restitution        = \[0.9, 0.8, 0.65, 0.5\].*$//' -e 's/^\[process.wetting\]/[process.wetting.stokes]\nbinder_viscosity = "5 mPa s"\nasperity = "1 um"\n\n&/' "$small" > "$OUT/stokes.toml"
 HSGSIM_PLOTS=off "$H" run "$OUT/stokes.toml" --out "$OUT/st" -q || fail "stokes: exit $?"
 /usr/bin/python3 - "$OUT/st/beta0_by_flow.csv" <<'PY' || fail "the Stokes restitution is not Ennis' formula"
 import csv, math, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
-mu, ha, f, e0, rl = 0.02, 1e-6, 0.3, 0.9, 1000.0
+mu, ha, f, e0, rl = 0.005, 1e-6, 0.3, 0.9, 1000.0
 wet = 0
 for prev, r in zip(rows, rows[1:]):
     d, rho, ls, th = float(r["diameter_m"]), float(r["density_kg_m3"]), float(r["liquid_solid_ratio"]), float(prev["mean_theta_m2_s2"])
@@ -155,11 +155,15 @@ assert wet >= 2, wet
 print(f"stokes: {wet} wet flows, e = {', '.join(r['restitution'][:5] for r in rows)}")
 PY
 # a sweep of processes, serial and under mpirun with 2 ranks: the same table
-HSGSIM_PLOTS=off "$H" sweep "$small" -q -j 2 --out "$OUT/sw" --vary 'cfd.disc_impeller.speed="600 rpm","800 rpm"' || fail "sweep of a process: exit $?"
+# (with the multigrid pressure solver where the build has hypre: its MPI starts as a singleton in
+# each child, also when the sweep itself runs under mpirun)
+mg=()
+"$H" check "$small" --set cfd.transient.pressure_solver='"multigrid"' >/dev/null 2>&1 && mg=(--set cfd.transient.pressure_solver='"multigrid"')
+HSGSIM_PLOTS=off "$H" sweep "$small" -q -j 2 --out "$OUT/sw" "${mg[@]}" --vary 'cfd.disc_impeller.speed="600 rpm","800 rpm"' || fail "sweep of a process: exit $?"
 awk -F, 'NR > 1 && ($3 != "complete" || $4 == "" || $6 == "" || $8 == "") { exit 1 }' "$OUT/sw/sweep.csv" || fail "sweep.csv of a process: $(cat "$OUT/sw/sweep.csv")"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
 if command -v mpirun >/dev/null && timeout 60 mpirun -np 2 /bin/true >/dev/null 2>&1; then
-  HSGSIM_PLOTS=off timeout 300 mpirun -np 2 "$H" sweep "$small" -q --out "$OUT/swm" --vary 'cfd.disc_impeller.speed="600 rpm","800 rpm"' \
+  HSGSIM_PLOTS=off timeout 300 mpirun -np 2 "$H" sweep "$small" -q --out "$OUT/swm" "${mg[@]}" --vary 'cfd.disc_impeller.speed="600 rpm","800 rpm"' \
     || fail "mpirun -np 2 hsgsim sweep of a process: exit $?"
   diff <(cut -d, -f1-8 "$OUT/sw/sweep.csv") <(cut -d, -f1-8 "$OUT/swm/sweep.csv") || fail "the MPI sweep of processes differs from the serial one"
   echo "sweep: serial and 2 MPI ranks give the same table"

@@ -90,6 +90,28 @@ TEST(CfdCase, UnknownModelName) {
   expect_has(m, "gidaspow");
 }
 
+// A model's coefficients live in its table: a key that moved says where to, at its line; the
+// table of a pressure law the case does not use is refused; the power law's own Fr is read.
+TEST(CfdCase, FrictionCoefficientsAreScopedUnderTheirLaw) {
+  std::string m = message(std::string(kCouette) + "[cfd.friction]\nfr = \"0.1 Pa\"\n");
+  expect_has(m, "cell.toml:23:6: cfd.friction.fr");
+  expect_has(m, "moved to its model's table; allowed: cfd.friction.johnson_jackson.fr or cfd.friction.power.fr");
+  m = message(std::string(kCouette) + "[cfd.friction]\nq = 4\n");
+  expect_has(m, "allowed: cfd.friction.johnson_jackson.q");
+  m = message(std::string(kCouette) + "[cfd.friction.power]\nn = 30\n");
+  expect_has(m, "cfd.friction.power");
+  expect_has(m, "the case's is cfd.friction.pressure_law = \"johnson-jackson\"; allowed: [cfd.friction.johnson_jackson]");
+  const Case jj = Case::from_string(std::string(kCouette) + "[cfd.friction.johnson_jackson]\nfr = \"0.1 Pa\"\nq = 4\n", "cell.toml");
+  const CfdSetup a = cfd_setup(jj);
+  EXPECT_EQ(a.models.friction_params.fr, 0.1);
+  EXPECT_EQ(a.models.friction_params.q, 4.0);
+  EXPECT_EQ(a.models.friction_params.p, 2.0);
+  const Case pw = Case::from_string(std::string(kCouette) + "[cfd.friction]\npressure_law = \"power\"\n[cfd.friction.power]\nn = 30\n", "cell.toml");
+  const CfdSetup b = cfd_setup(pw);
+  EXPECT_EQ(b.models.friction_params.fr, 8e-60);  // the power law's default
+  EXPECT_EQ(b.models.friction_params.n, 30.0);
+}
+
 TEST(CfdCase, InnerRadiusNotBelowOuter) {
   const std::string m = message(kCouette, {"cfd.couette.inner_radius=\"80 mm\""});
   expect_has(m, "cfd.couette.outer_radius");
@@ -154,8 +176,8 @@ TEST(CfdCase, DerivedQuantitiesMustBeFinite) {
   // after the first snapshot), a friction coefficient whose stress overflows, a vessel too big
   m = message(disc, {"cfd.disc_impeller.speed=\"800 rpm\"", "cfd.friction.shear_floor=\"1e-300 1/s\""});
   expect_has(m, "--set: cfd.friction.shear_floor = \"1e-300 1/s\": the solids viscosity mu_s [Pa s] = inf at alpha = 0.58, Theta = 0.0001 m2/s2, shear rate 0 1/s");
-  m = message(disc, {"cfd.disc_impeller.speed=\"800 rpm\"", "cfd.friction.fr=\"1e300 Pa\""});
-  expect_has(m, "--set: cfd.friction.fr = \"1e300 Pa\": the solids pressure p_s [Pa] = 2.048e+304");
+  m = message(disc, {"cfd.disc_impeller.speed=\"800 rpm\"", "cfd.friction.johnson_jackson.fr=\"1e300 Pa\""});
+  expect_has(m, "--set: cfd.friction.johnson_jackson.fr = \"1e300 Pa\": the solids pressure p_s [Pa] = 2.048e+304");
   m = message(disc, {"cfd.disc_impeller.speed=\"800 rpm\"", "cfd.disc_impeller.vessel_diameter=\"1e300 m\""});
   expect_has(m, "--set: cfd.disc_impeller.vessel_diameter = \"1e300 m\": the domain's volume [m3] = inf is not a finite, positive number");
   m = message(kCouette, {"cfd.couette.mean_alpha=1e-300"});
