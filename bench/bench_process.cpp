@@ -9,7 +9,6 @@
 #include <map>
 #include <sstream>
 #include <string>
-#include <vector>
 
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
@@ -29,20 +28,16 @@ fs::path scratch(const std::string& name) {
   return p;
 }
 
-// the default process's flow for granules of diameter d (the dry start: 0.105 mm); warm: with
-// the windows of a warm-started flow (process.warm_windows), as the process runs it
-Case flow_case(double d, bool warm = false) {
-  std::vector<std::string> sets = {fmt::format("material.diameter={:.17g}", d)};
-  if (warm) {
-    const Case c = Case::from_string(default_process_text(), "<built-in default case>");
-    const double f = process_setup(c).warm_windows;
-    for (const char* k : {"cfd.transient.steady_window", "cfd.transient.average_window"}) sets.push_back(fmt::format("{}={:.17g}", k, f * c.quantity(k)));
-  }
-  return Case::from_string(default_process_text(), "<built-in default case>", sets);
+// the default process's flow for granules of diameter d (the dry start: 0.105 mm)
+Case flow_case(double d) {
+  return Case::from_string(default_process_text(), "<built-in default case>", {fmt::format("material.diameter={:.17g}", d)});
 }
 
+// warm: from that checkpoint, with the windows of a warm-started flow (process.warm_windows),
+// as the process runs it
 FlowOutcome solve(const Case& c, const fs::path& dir, const std::string& warm) {
   RunOptions o;
+  if (!warm.empty()) o.warm_windows = process_setup(Case::from_string(default_process_text(), "<built-in default case>")).warm_windows;
   o.out_dir = dir.string();
   o.quiet = true;
   o.plots = false;
@@ -67,7 +62,7 @@ void BM_FlowWarmStart(benchmark::State& state) {
   setenv("HSGSIM_PLOTS", "off", 1);
   const fs::path first = scratch("warm_first");
   (void)solve(flow_case(0.1e-3), first, "");
-  const Case c = flow_case(0.11e-3, true);
+  const Case c = flow_case(0.11e-3);
   FlowOutcome o;
   for (auto _ : state) o = solve(c, scratch("warm"), (first / "checkpoint.h5").string());
   state.counters["flow_time_s"] = o.time;

@@ -50,7 +50,7 @@ struct StructPoisson::Impl {
   HYPRE_StructStencil stencil = nullptr;
   HYPRE_StructMatrix A = nullptr;
   HYPRE_StructVector b = nullptr, x = nullptr;
-  int lo[2] = {0, 0}, hi[2] = {0, 0};
+  HYPRE_Int lo[2] = {0, 0}, hi[2] = {0, 0};
   std::vector<double> values, vb, vx;
   ~Impl() {
     if (x) HYPRE_StructVectorDestroy(x);
@@ -74,8 +74,8 @@ StructPoisson::StructPoisson(int nx, int ny) : p_(std::make_unique<Impl>()), nx_
   HYPRE_StructGridAssemble(p.grid);
   HYPRE_StructStencilCreate(2, 5, &p.stencil);
   for (int k = 0; k < 5; ++k) {
-    int off[2] = {kOffsets[k][0], kOffsets[k][1]};
-    HYPRE_StructStencilSetElement(p.stencil, k, off);
+    HYPRE_Int off[2] = {kOffsets[k][0], kOffsets[k][1]};
+    HYPRE_StructStencilSetElement(p.stencil, static_cast<HYPRE_Int>(k), off);
   }
   HYPRE_StructMatrixCreate(MPI_COMM_SELF, p.grid, p.stencil, &p.A);
   HYPRE_StructMatrixInitialize(p.A);
@@ -112,7 +112,7 @@ bool StructPoisson::solve(const Eigen::SparseMatrix<double, Eigen::RowMajor>& A,
     p.vb[static_cast<std::size_t>(r)] = b(r);
     p.vx[static_cast<std::size_t>(r)] = x(r);
   }
-  int entries[5] = {0, 1, 2, 3, 4};
+  HYPRE_Int entries[5] = {0, 1, 2, 3, 4};
   HYPRE_StructMatrixSetBoxValues(p.A, p.lo, p.hi, 5, entries, p.values.data());
   HYPRE_StructMatrixAssemble(p.A);
   HYPRE_StructVectorSetBoxValues(p.b, p.lo, p.hi, p.vb.data());
@@ -136,8 +136,12 @@ bool StructPoisson::solve(const Eigen::SparseMatrix<double, Eigen::RowMajor>& A,
   HYPRE_StructPCGSetPrecond(pcg, HYPRE_StructPFMGSolve, HYPRE_StructPFMGSetup, mg);
   HYPRE_StructPCGSetup(pcg, p.A, p.b, p.x);
   HYPRE_StructPCGSolve(pcg, p.A, p.b, p.x);
-  HYPRE_StructPCGGetNumIterations(pcg, &iterations_);
-  HYPRE_StructPCGGetFinalRelativeResidualNorm(pcg, &residual_);
+  HYPRE_Int its = 0;
+  HYPRE_Real res = 0.0;
+  HYPRE_StructPCGGetNumIterations(pcg, &its);
+  HYPRE_StructPCGGetFinalRelativeResidualNorm(pcg, &res);
+  iterations_ = static_cast<int>(its);
+  residual_ = static_cast<double>(res);
   HYPRE_StructPFMGDestroy(mg);
   HYPRE_StructPCGDestroy(pcg);
   HYPRE_ClearAllErrors();

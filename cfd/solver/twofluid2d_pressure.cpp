@@ -135,6 +135,7 @@ void correct_pressure(StepContext& C) {
   bool solved = false;
   if (C.sp.pressure_solver == PressureSolver::multigrid) {
     if (!W.pressure_mg) W.pressure_mg = std::make_unique<StructPoisson>(nx, ny);
+    if (W.pressure_pattern.rebuilt()) W.pressure_analysed = false;  // a fallback later must analyse this pattern
     W.pressure_mg->tolerance = C.sp.pressure_tolerance;
     pc.setZero(n);  // a correction: from zero
     solved = W.pressure_mg->solve(Lr, rhs, pc);

@@ -84,7 +84,12 @@ int start_child(const std::vector<std::string>& argv, const std::string& log, st
     // a child is a program of its own, not a rank of the job this one may belong to (hsgsim
     // sweep under mpirun): without the launcher's variables, a child that starts MPI (hypre's
     // multigrid) starts it as a singleton instead of joining the parent's job
-    if (name.starts_with("OMPI_") || name.starts_with("PMIX_") || name.starts_with("PMI_")) continue;
+    // (the job's identity only: a user's OMPI_MCA_ tuning, e.g. of the shared-memory transport, stays)
+    if (name.starts_with("OMPI_COMM_WORLD_") || name.starts_with("OMPI_UNIVERSE_SIZE") || name.starts_with("OMPI_MCA_orte_") ||
+        name.starts_with("OMPI_MCA_ess") || name.starts_with("OMPI_MCA_pmix") || name.starts_with("OMPI_FIRST_RANKS") || name.starts_with("OMPI_FILE_LOCATION") ||
+        name.starts_with("OMPI_APP_CTX") || name.starts_with("OMPI_NUM_APP_CTX") || name.starts_with("OMPI_ARGV") || name.starts_with("OMPI_COMMAND") ||
+        name.starts_with("PMIX_") || name.starts_with("PMI_"))
+      continue;
     if (std::none_of(env.begin(), env.end(), [&](const std::string& x) { return x.rfind(name, 0) == 0; })) envp.push_back(*e);
   }
   for (const auto& x : env) envp.push_back(const_cast<char*>(x.c_str()));

@@ -35,8 +35,8 @@ struct ChildResult {
 
 //! Starts `argv[0]` (an absolute path) with `argv` and no shell, stdin from /dev/null, stdout
 //! and stderr to the file `log` (created or truncated; "" : /dev/null), in its own process
-//! group with default signal dispositions, with hsgsim's environment (less an MPI launcher's OMPI_*,
-//! PMIX_*, PMI_* variables: a child is a job of its own) plus `env` ("NAME=value",
+//! group with default signal dispositions, with hsgsim's environment (less an MPI launcher's job
+//! identity, OMPI_COMM_WORLD_*, OMPI_MCA_orte_*/ess*/pmix*, PMIX_*, PMI_* ...: a child is a job of its own) plus `env` ("NAME=value",
 //! replacing a variable of that name). Returns its pid, or -1 with `error` set.
 [[nodiscard]] int start_child(const std::vector<std::string>& argv, const std::string& log, std::string& error,
                               const std::vector<std::string>& env = {});

@@ -219,10 +219,15 @@ struct FlowInputs {
   double stokes = 0, critical_stokes = 0;  //!< St and St* of [process.wetting.stokes] (0: not used, or dry)
 };
 
-double moved(const FlowInputs& a, const FlowInputs& b) {
-  double m = 0.0;
-  for (auto [x, y] : {std::pair{a.diameter, b.diameter}, {a.density, b.density}, {a.restitution, b.restitution}, {a.specularity, b.specularity}, {a.mass, b.mass}})
-    m = std::max(m, std::abs(x - y) / std::max(std::abs(y), 1e-300));
+// How far the granules have moved from the last flow's. With the Stokes restitution, e is not
+// an input of its own but follows from d, the density, L/S (all compared) and the last flow's
+// Theta: comparing it would re-solve on the Theta that the last solve itself changed (and a
+// restart from the checkpoint after a solve would re-solve at once, where the uninterrupted run
+// waited for its next output); e takes the latest Theta at every re-solve instead.
+double moved(const FlowInputs& a, const FlowInputs& b, bool restitution_is_input) {
+  auto rel = [](double x, double y) { return std::abs(x - y) / std::max(std::abs(y), 1e-300); };
+  double m = std::max({rel(a.diameter, b.diameter), rel(a.density, b.density), rel(a.specularity, b.specularity), rel(a.mass, b.mass)});
+  if (restitution_is_input) m = std::max(m, rel(a.restitution, b.restitution));
   return m;
 }
 
@@ -609,8 +614,6 @@ int run_process(const Case& c, const RunOptions& opt) {
     if (f.snapshot) sets.resize(3);  // a snapshot's compartments read the granules' material only
     const fs::path last_checkpoint = flows_from / st.flow.dir / "checkpoint.h5";
     const bool warm = P.warm_start && st.flow.index > 0 && !st.flow.snapshot && !f.snapshot && fs::exists(last_checkpoint);
-    if (warm && P.warm_windows < 1.0)
-      for (const char* k : {"cfd.transient.steady_window", "cfd.transient.average_window"}) sets.push_back(fmt::format("{}={}", k, num(P.warm_windows * c.quantity(k))));
     const Case fc = Case::from_string(c.effective_text(), c.source(), sets);  // the case as it runs (--set applied), and the granules
     RunOptions fo = opt;
     fo.out_dir = (dir / f.dir).string();
@@ -620,7 +623,10 @@ int run_process(const Case& c, const RunOptions& opt) {
     FlowOutcome outcome;
     outcome.torque = std::numeric_limits<double>::quiet_NaN();
     fo.flow_out = &outcome;
-    if (warm) fo.warm_start = last_checkpoint.string();
+    if (warm) {
+      fo.warm_start = last_checkpoint.string();
+      fo.warm_windows = P.warm_windows;
+    }
     const auto t0 = std::chrono::steady_clock::now();
     if (!f.snapshot) {
       const int rc = run_cfd_case(fc, fo);
@@ -710,7 +716,7 @@ int run_process(const Case& c, const RunOptions& opt) {
       const pbm::Layout L0{grid.cells(), have ? st.flow.net.size() : 1};
       const FlowInputs in = (have ? granules(L0, st.flow.net.volume, st.y, S.speed) : granules(L0, {1.0}, y_shape, S.speed)).first;
       bool solved = false;
-      const bool need = !have || (S.snapshot.empty() ? st.flow.snapshot || S.speed != st.flow.in.speed || moved(in, st.flow.in) > P.flow_tolerance
+      const bool need = !have || (S.snapshot.empty() ? st.flow.snapshot || S.speed != st.flow.in.speed || moved(in, st.flow.in, !P.stokes.on) > P.flow_tolerance
                                                      : !(st.flow.snapshot && st.flow.stage == si));  // a snapshot stands for its stage
       if (need) {
         if (stop_requested()) break;
@@ -809,7 +815,7 @@ int run_process(const Case& c, const RunOptions& opt) {
             const auto [now, sum] = granules(L, net.volume, yv, S.speed);
             timeline_row(t, si, sum, now);
             record(t, L, net.volume, yv);
-            return !(S.snapshot.empty() && t < seg_end * (1.0 - 1e-12) && moved(now, st.flow.in) > P.flow_tolerance);
+            return !(S.snapshot.empty() && t < seg_end * (1.0 - 1e-12) && moved(now, st.flow.in, !P.stokes.on) > P.flow_tolerance);
           });
       const double seg_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       st.pbm_s += seg_s;

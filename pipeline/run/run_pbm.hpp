@@ -20,6 +20,10 @@ struct RunOptions {
   //! A process (run/process.hpp): the transient flow starts from the state in this
   //! checkpoint.h5 (same scene and grid; another material or speed allowed), its clock at 0.
   std::string warm_start;
+  //! A warm start that takes the state (the scaled bed stays below packing): the steady-state
+  //! test's steady_window and average_window times this (process.warm_windows); a cold start
+  //! (no warm_start, or one refused) keeps the case's windows.
+  double warm_windows = 1.0;
   FlowOutcome* flow_out = nullptr;  //!< filled by a transient flow that completes (a process goes on in memory)
   bool plots = true;  //!< false: the flow and compartments draw no PNGs (a process draws its flows' maps at once)
 };

@@ -201,7 +201,7 @@ void check_restart(const Case& c, const CfdSetup& setup, const Scene& sc, const 
 // averages and the steady-state detection start afresh. The solids inventory is the earlier
 // flow's scaled to this bed's (a granulation's bed gains the liquid's mass and changes its
 // envelope density), so that the flow's solids volume is the granules' envelope volume.
-void warm_start(const CfdSetup& setup, const Scene& sc, const std::string& path, cfd::TransientProgress& prog) {
+bool warm_start(const CfdSetup& setup, const Scene& sc, const std::string& path, cfd::TransientProgress& prog) {
   Checkpoint k;
   try {
     k = read_checkpoint_h5(path);
@@ -224,13 +224,14 @@ void warm_start(const CfdSetup& setup, const Scene& sc, const std::string& path,
   const double f = have > 0.0 ? want / have : 1.0;
   double amax = 0.0;
   for (double a : s.alpha) amax = std::max(amax, a * f);
-  if (!(amax < setup.material.packing_limit)) return;
+  if (!(amax < setup.material.packing_limit)) return false;
   for (double& a : s.alpha) a *= f;  // the velocities stay; the solids fluxes scale with alpha
   for (double& v : s.flux_s) v *= f;
   s.time = 0.0;
   s.step = 0;
   for (auto* v : {&s.prev_alpha, &s.prev_ws, &s.prev_wg, &s.prev_us, &s.prev_ug, &s.prev_vs, &s.prev_vg}) v->clear();
   prog.flow = std::move(s);
+  return true;
 }
 }  // namespace
 
@@ -273,7 +274,15 @@ int run_transient_case(const Case& c, CfdSetup& setup, const RunOptions& opt) {
   } else {
     prog.flow = sc.initial;
     prog.alpha_bed = sc.alpha_bed;
-    if (!opt.warm_start.empty()) warm_start(setup, sc, opt.warm_start, prog);
+    if (!opt.warm_start.empty() && warm_start(setup, sc, opt.warm_start, prog) && opt.warm_windows < 1.0) {
+      // it starts near its steady state: shorter windows of the steady-state test (the
+      // sampling kept at four or more samples a window)
+      cfd::TransientControl& tc = setup.control;
+      tc.steady_window *= opt.warm_windows;
+      tc.average_window *= opt.warm_windows;
+      tc.sample_interval = std::min(tc.sample_interval, 0.25 * tc.steady_window);
+      tc.validate();
+    }
   }
   std::filesystem::create_directories(dir / "snapshots");
   const std::string case_text = c.text(), case_effective = c.effective_text();

@@ -97,7 +97,7 @@ int run_study(const StudyOptions& s, const RunOptions& opt) {
     for (const auto& l : lads) {
       const std::string& key = l.v.key;
       const double x = l.count ? static_cast<double>(c.integer(key)) : l.spec->type == KeyType::real ? c.real(key) : c.quantity(key);
-      if (!(x > 0.0)) throw InputError(fmt::format("--ladder {}: {} = {:g}; allowed: > 0", key, key, x));
+      if (&l == &lads.front() && !(x > 0.0)) throw InputError(fmt::format("--ladder {}: {} = {:g}; allowed: > 0 (the resolution)", key, key, x));
       r.si += (r.si.empty() ? "" : "x") + (l.count ? fmt::format("{}", c.integer(key)) : fmt::format("{:.9g}", x));
       if (&l == &lads.front()) r.h = l.count ? 1.0 / x : x;  // the first ladder's resolution; the others follow it
     }

@@ -33,7 +33,9 @@ Varied parse_vary(const std::string& text) {
   v.key = text.substr(0, eq);
   if (!find_key(v.key) || find_key(v.key)->type == KeyType::table || find_key(v.key)->type == KeyType::table_array)
     throw InputError(fmt::format("--vary {}: unknown key '{}'{}", cut(text), cut(v.key),
-                                 find_key(v.key) ? "; it is a table, not a value" : fmt::format("; did you mean {}?", nearest_key(v.key))));
+                                 find_key(v.key)                   ? "; it is a table, not a value"
+                                 : !renamed_key(v.key).empty()     ? fmt::format("; it has moved to its model's table; allowed: {}", renamed_key(v.key))
+                                                                   : fmt::format("; did you mean {}?", nearest_key(v.key))));
   // split at commas outside quotes and brackets
   std::string cur;
   int depth = 0;

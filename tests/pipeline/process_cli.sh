@@ -133,7 +133,9 @@ PY
 # the wet restitution from the viscous Stokes number (Ennis et al. 1991): each flow's e is the
 # formula's at its granules and the previous flow's Theta, with the smooth floor where pairs stick
 sed -e 's/^restitution        = \[0.9, 0.8, 0.65, 0.5\].*$//' -e 's/^\[process.wetting\]/[process.wetting.stokes]\nbinder_viscosity = "5 mPa s"\nasperity = "1 um"\n\n&/' "$small" > "$OUT/stokes.toml"
+start=$(date +%s%N)
 HSGSIM_PLOTS=off "$H" run "$OUT/stokes.toml" --out "$OUT/st" -q || fail "stokes: exit $?"
+ms_st=$(( ($(date +%s%N) - start) / 1000000 ))
 /usr/bin/python3 - "$OUT/st/beta0_by_flow.csv" <<'PY' || fail "the Stokes restitution is not Ennis' formula"
 import csv, math, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
@@ -154,6 +156,15 @@ for prev, r in zip(rows, rows[1:]):
 assert wet >= 2, wet
 print(f"stokes: {wet} wet flows, e = {', '.join(r['restitution'][:5] for r in rows)}")
 PY
+# stopped part-way and restarted: e follows the last flow's Theta, and the restart the same flows
+HSGSIM_PLOTS=off "$H" run "$OUT/stokes.toml" --out "$OUT/st2" -q --max-wall $(( ms_st * 45 / 100000 + 1 )); rc=$?
+if [[ $rc -eq 130 ]]; then
+  HSGSIM_PLOTS=off "$H" run "$OUT/stokes.toml" --out "$OUT/st2" -q --restart "$OUT/st2" || fail "stokes --restart: exit $?"
+  cmp "$OUT/st/timeline.csv" "$OUT/st2/timeline.csv" || fail "the restarted Stokes run's timeline differs"
+  echo "stokes: stopped and restarted: the same timeline"
+else
+  echo "note: the Stokes run was too fast to stop mid-way (exit $rc)"
+fi
 # a sweep of processes, serial and under mpirun with 2 ranks: the same table
 # (with the multigrid pressure solver where the build has hypre: its MPI starts as a singleton in
 # each child, also when the sweep itself runs under mpirun)
