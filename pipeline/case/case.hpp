@@ -78,4 +78,14 @@ std::string show(const toml::node& n);
 //! The whole value.
 std::string show_full(const toml::node& n);
 
+//! f() for a case: a module's std::invalid_argument (a value outside its physical range, found
+//! where the case's values meet the model) becomes the InputError "SOURCE: what" (exit 2).
+template <class F> decltype(auto) for_case(const Case& c, F&& f) {
+  try {
+    return f();
+  } catch (const std::invalid_argument& e) {
+    throw InputError(c.source() + ": " + e.what());
+  }
+}
+
 }  // namespace hsgsim::pipeline

@@ -318,7 +318,6 @@ double read_couette(const Case& c, CfdSetup& s) {
 // disc_impeller: its keys into the setup; returns the scene's characteristic shear rate [1/s]
 double read_disc_impeller(const Case& c, CfdSetup& s) {
   const cfd::Material& m = s.material;
-  double shear_scale = 0.0;
   s.transient = true;
   cfd::DiscImpellerSpec& d = s.disc;
   d.vessel_diameter = c.quantity("cfd.disc_impeller.vessel_diameter");
@@ -354,14 +353,12 @@ double read_disc_impeller(const Case& c, CfdSetup& s) {
                                 d.bed_alpha, 0.8 * d.vessel_height));
   }
   s.control.drive = cfd::Side::south;
-  shear_scale = d.angular_speed;  // tip speed over the radius
-  return shear_scale;
+  return d.angular_speed;  // tip speed over the radius
 }
 
 // homogeneous_cooling: its keys into the setup; returns the scene's characteristic shear rate [1/s]
 double read_homogeneous_cooling(const Case& c, CfdSetup& s) {
   const cfd::ModelChoice& mc = s.models;
-  double shear_scale = 0.0;
   cfd::CoolingSpec& h = s.cooling;
   h.alpha = c.real("cfd.homogeneous_cooling.alpha");
   h.theta0 = c.quantity("cfd.homogeneous_cooling.theta");
@@ -373,15 +370,13 @@ double read_homogeneous_cooling(const Case& c, CfdSetup& s) {
     throw c.error(c.has("cfd.models.temperature") ? "cfd.models.temperature" : "cfd.scene",
                   "homogeneous_cooling has no shear, so local equilibrium (temperature = \"algebraic\", the default) gives "
                   "Theta = 0; allowed: temperature = \"transport\"");
-  shear_scale = 1.0;
-  return shear_scale;
+  return 1.0;
 }
 
 // inclined_plane: its keys into the setup; returns the scene's characteristic shear rate [1/s]
 double read_inclined_plane(const Case& c, CfdSetup& s) {
   const cfd::Material& m = s.material;
   const cfd::ModelChoice& mc = s.models;
-  double shear_scale = 0.0;
   cfd::InclinedPlaneSpec& k = s.incline;
   k.angle = c.quantity("cfd.inclined_plane.angle");
   k.depth = c.quantity("cfd.inclined_plane.depth");
@@ -397,17 +392,14 @@ double read_inclined_plane(const Case& c, CfdSetup& s) {
     throw c.error("cfd.inclined_plane.depth", fmt::format("depth = {:g} m; allowed: >= 2 particle diameters ({:g} m): a continuum needs a layer "
                                                           "several grains deep", k.depth, 2.0 * m.diameter));
   if (!s.shear_floor_default) k.shear_floor = c.quantity("cfd.friction.shear_floor");
-  shear_scale = std::sqrt(k.gravity / m.diameter);
-  return shear_scale;
+  return std::sqrt(k.gravity / m.diameter);
 }
 
 // simple_shear: its keys into the setup; returns the scene's characteristic shear rate [1/s]
 double read_simple_shear(const Case& c, CfdSetup& s) {
-  double shear_scale = 0.0;
   s.shear.alpha = c.real("cfd.simple_shear.alpha");
   s.shear.shear_rate = c.quantity("cfd.simple_shear.shear_rate");
-  shear_scale = s.shear.shear_rate;
-  return shear_scale;
+  return s.shear.shear_rate;
 }
 
 double length_couette(const CfdSetup& s) {
@@ -598,11 +590,7 @@ CfdSetup cfd_setup(const Case& c) {
   fp.shear_floor = s.shear_floor_default ? 1e-2 * std::abs(shear_scale) : c.quantity("cfd.friction.shear_floor");
   if (!(fp.shear_floor > 0.0)) fp.shear_floor = 1e-3;
   check_scales(c, s);
-  try {
-    s.closures = std::make_unique<cfd::Closures>(m, mc);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(fmt::format("{}: {}", c.source(), e.what()));
-  }
+  s.closures = for_case(c, [&] { return std::make_unique<cfd::Closures>(m, mc); });
   return s;
 }
 

@@ -90,12 +90,10 @@ int run_inclined_plane(const Case& c, const CfdSetup& setup, const RunOptions& o
   const std::filesystem::path dir(opt.out_dir);
   cfd::InclinedPlaneResult r;
   try {
-    r = cfd::solve_inclined_plane(s, cl.material(), cl.rheology());
+    r = for_case(c, [&] { return cfd::solve_inclined_plane(s, cl.material(), cl.rheology()); });
   } catch (const cfd::InclinedPlaneFailure& f) {
     std::fprintf(stderr, "hsgsim: %s\n", f.what());
     return 3;
-  } catch (const std::invalid_argument& e) {
-    throw InputError(fmt::format("{}: {}", c.source(), e.what()));
   }
   const double d = cl.material().diameter;
   const cfd::MuIParams& mp = cl.rheology().params().mu_i;
@@ -142,7 +140,7 @@ int run_couette(const Case& c, const CfdSetup& setup, const RunOptions& opt) {
   const bool annular = s.geometry == cfd::CouetteGeometry::annular;
   cfd::CouetteResult r;
   try {
-    r = cfd::solve_couette(s, cl);
+    r = for_case(c, [&] { return cfd::solve_couette(s, cl); });
   } catch (const cfd::CouetteFailure& f) {
     if (stop_requested()) return stopped("steady Couette solve", opt);
     const cfd::CouetteResult& last = f.last_state();
@@ -161,8 +159,6 @@ int run_couette(const Case& c, const CfdSetup& setup, const RunOptions& opt) {
     std::fprintf(stderr, "hsgsim: numerical failure: %s%s\nhsgsim: the last state is in %s\n", f.what(), hint.c_str(),
                  (dir / "profiles.failed.csv").c_str());
     return 3;
-  } catch (const std::invalid_argument& e) {
-    throw InputError(fmt::format("{}: {}", c.source(), e.what()));
   }
   if (stop_requested()) return stopped("steady Couette solve", opt);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -202,12 +198,7 @@ int run_couette(const Case& c, const CfdSetup& setup, const RunOptions& opt) {
 int run_cooling(const Case& c, const CfdSetup& setup, const RunOptions& opt) {
   const cfd::Closures& cl = *setup.closures;
   const std::filesystem::path dir(opt.out_dir);
-  cfd::CoolingHistory h;
-  try {
-    h = cfd::homogeneous_cooling(setup.cooling, cl);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(fmt::format("{}: {}", c.source(), e.what()));
-  }
+  const cfd::CoolingHistory h = for_case(c, [&] { return cfd::homogeneous_cooling(setup.cooling, cl); });
   if (stop_requested()) return stopped("homogeneous cooling", opt);
   std::string t = "time_s,theta_m2_s2,theta_haff_m2_s2,p_s_Pa\n";
   for (std::size_t i = 0; i < h.time.size(); ++i)
@@ -226,12 +217,7 @@ int run_cooling(const Case& c, const CfdSetup& setup, const RunOptions& opt) {
 int run_simple_shear(const Case& c, const CfdSetup& setup, const RunOptions& opt) {
   const cfd::Closures& cl = *setup.closures;
   const std::filesystem::path dir(opt.out_dir);
-  cfd::LocalState st;
-  try {
-    st = cfd::simple_shear(setup.shear, cl);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(fmt::format("{}: {}", c.source(), e.what()));
-  }
+  const cfd::LocalState st = for_case(c, [&] { return cfd::simple_shear(setup.shear, cl); });
   if (stop_requested()) return stopped("simple-shear solve", opt);
   const cfd::FlowField ff = cfd::uniform_flow_field("simple_shear", st, 0.0, cl, setup.psi, setup.mean_mass);
   if (opt.flow_out) opt.flow_out->steady = true;

@@ -240,20 +240,18 @@ int run_transient_case(const Case& c, CfdSetup& setup, const RunOptions& opt) {
   const cfd::Closures& cl = *setup.closures;
   const std::filesystem::path dir(opt.out_dir);
   const TransientScene& scene = transient_scene(setup.scene);
-  Scene sc;
-  try {
-    sc = scene.build(setup, cl);
-    sc.flow.cfl = setup.cfl;
-    sc.flow.dt_max = setup.dt_max;
-    sc.flow.dt_initial = setup.dt_initial;
-    sc.flow.bdf2 = setup.bdf2;
-    sc.flow.pressure_solver = setup.pressure_solver;
-    sc.flow.pressure_tolerance = setup.pressure_tolerance;
-    sc.flow.dt_min = setup.dt_min;
-    sc.flow.validate();
-  } catch (const std::invalid_argument& e) {
-    throw InputError(fmt::format("{}: {}", c.source(), e.what()));
-  }
+  Scene sc = for_case(c, [&] {
+    Scene b = scene.build(setup, cl);
+    b.flow.cfl = setup.cfl;
+    b.flow.dt_max = setup.dt_max;
+    b.flow.dt_initial = setup.dt_initial;
+    b.flow.bdf2 = setup.bdf2;
+    b.flow.pressure_solver = setup.pressure_solver;
+    b.flow.pressure_tolerance = setup.pressure_tolerance;
+    b.flow.dt_min = setup.dt_min;
+    b.flow.validate();
+    return b;
+  });
   const cfd::Grid2D& g = *sc.grid;
   double domain_volume = 0.0;
   for (int j = 0; j < g.ny(); ++j)
