@@ -29,6 +29,7 @@ void TwoFluidSpec::validate() const {
   };
   range("cfl", cfl, 0.0, 0.5);
   range("acoustic_cfl", acoustic_cfl, 0.0, 1.0);
+  range("kinetic_acoustic_cfl", kinetic_acoustic_cfl, 0.0, 1.0);
   range("dt_max", dt_max, 0.0, 1e3);
   range("dt_initial", dt_initial, 0.0, dt_max);
   range("dt_min", dt_min, 0.0, dt_initial);
@@ -196,9 +197,17 @@ double TwoFluid2D::choose_step(double t_stop, std::string& limit, int& cell) con
       const double a = s_.alpha[c];
       if (net < 0.0) take(0.9 * (amax - a) * V / -net, "packing");
       if (outF > 0.0) take(0.9 * a * V / outF, "positivity");
-      // the solids-pressure wave speed
-      const double c2 = std::max(cl.pressure_slope(a + spec_.alpha_floor, s_.theta[c]), 0.0) / m.density;
-      if (c2 > 0.0) take(spec_.acoustic_cfl * std::min(spec_.grid->dx(i), spec_.grid->dy(j)) / std::sqrt(c2), "acoustic");
+      // the solids-pressure wave speed; with the implicit solids pressure only that of the
+      // kinetic part (Theta's share, lagged a step), not the frictional pressure's
+      const double h = std::min(spec_.grid->dx(i), spec_.grid->dy(j));
+      const double slope = cl.pressure_slope(a + spec_.alpha_floor, s_.theta[c]);
+      if (spec_.implicit_solids_pressure) {
+        const double c2 = std::max(slope - cl.pressure_slope(a + spec_.alpha_floor, 0.0), 0.0) / m.density;
+        if (c2 > 0.0) take(spec_.kinetic_acoustic_cfl * h / std::sqrt(c2), "acoustic_kinetic");
+      } else {
+        const double c2 = std::max(slope, 0.0) / m.density;
+        if (c2 > 0.0) take(spec_.acoustic_cfl * h / std::sqrt(c2), "acoustic");
+      }
     }
   if (t_stop - s_.time < dt) {
     dt = t_stop - s_.time;

@@ -7,9 +7,11 @@
 //! file (cfd/solver/twofluid2d_<stage>.cpp, declared in the private twofluid2d_stages.hpp;
 //! this list is their table of contents):
 //!
-//!  1. alpha_s (twofluid2d_alpha.cpp): explicit finite-volume update with the solids face fluxes of the last step,
+//!  1. alpha_s (twofluid2d_alpha.cpp): finite-volume update with the solids face fluxes of the last step,
 //!     F_s = alpha~_f u_s A (alpha~_f the van Leer MUSCL upwind value, times the packing
-//!     mobility below). Conservative: a closed domain keeps the solids volume to round-off.
+//!     mobility below), explicit, or with the solids pressure implicit (the fluxes' change
+//!     with the new alpha, one symmetric solve, flux-limited to the bounds).
+//!     Conservative: a closed domain keeps the solids volume to round-off.
 //!  2. closures (twofluid2d_closures.cpp) at (alpha_s, Theta, shear) of the cells (cfd::Closures,
 //!     the same as the 1D scenes), the drag, and the wall viscosities of each wall face.
 //!  3. swirl (twofluid2d_swirl.cpp): both phases in one sparse solve, angular momentum form (so the Coriolis term is
@@ -37,8 +39,8 @@
 //! Time: backward Euler for the implicit parts, or (bdf2) variable-step BDF2 for the inertia of
 //! the momentum equations.
 //! Time step: adaptive, the smallest of the convective limit (cfl V / sum of outgoing u A),
-//! the solids-pressure (acoustic) limit dx / c with c^2 = (dp_s/dalpha)/rho_s (the solids
-//! pressure is explicit), positivity and the packing bound below, growth at most dt_growth per
+//! the solids-pressure (acoustic) limit dx / c with c^2 = (dp_s/dalpha)/rho_s (where the solids
+//! pressure is implicit: of its kinetic part only), positivity and the packing bound below, growth at most dt_growth per
 //! step, and dt_max.
 //!
 //! Packing: alpha_s < alpha_max everywhere, always, by a smooth mobility m(alpha_down) of the
@@ -101,7 +103,11 @@ struct TwoFluidSpec {
   std::array<Boundary2D, 4> boundary;  //!< Side order: west, east, south, north
   double gravity = 0.0;        //!< acceleration along -y [m/s^2]
   double cfl = 0.4;            //!< convective limit, <= 0.5 (bounded transport)
-  double acoustic_cfl = 0.5;   //!< solids-pressure limit
+  double acoustic_cfl = 0.5;   //!< solids-pressure limit (explicit solids pressure)
+  //! implicit solids pressure: the limit h / c_kin of the kinetic pressure's wave (c_kin^2 its
+  //! dp/dalpha / rho_s; Theta's share of the pressure is lagged a step): measured stable at 1.0
+  //! and not at 1.5 in a near-elastic granular gas, where the explicit scheme needs 0.5
+  double kinetic_acoustic_cfl = 1.0;
   double dt_initial = 1e-5, dt_max = 1e-3, dt_min = 1e-10;  //!< [s]
   double dt_growth = 1.2;      //!< largest ratio of successive steps
   double alpha_floor = 1e-6;   //!< [-]
@@ -118,6 +124,14 @@ struct TwoFluidSpec {
   //! (BiCGSTAB + hypre's BoomerAMG, cfd/solver/amg.hpp; needs a build with hypre), each with
   //! the sparse LU as the counted fallback.
   LinearSolver::Method velocity_solver = LinearSolver::Method::ilu;
+  //! The solids pressure in the alpha update: explicit (the step limited by the solids-pressure
+  //! wave, dt <= acoustic_cfl h / c), or implicit (the flux that moves alpha carries the
+  //! change of the solids-pressure force that the change of alpha makes, linearised, one
+  //! symmetric solve a step, flux-limited so that alpha stays in [0, alpha_max); the step
+  //! limited by the kinetic part's wave only, kinetic_acoustic_cfl h / c_kin, not by the
+  //! frictional pressure's, which diverges at packing; the same steady states;
+  //! twofluid2d_alpha.cpp).
+  bool implicit_solids_pressure = false;
   //! torque-fitted wall: ds/dt = (T - T_measured) / (|T_measured| slip_response), s in [0, 0.999]
   //! (where it stops at a bound the measured torque is out of reach: StepReport::slip_saturated)
   double slip_response = 0.05;  //!< [s]
@@ -158,7 +172,9 @@ struct StepReport {
   int amg_fallbacks = 0;           //!< velocity_solver = amg: solves where AMG failed and ILU-BiCGSTAB took over
   int linear_iterations = 0;       //!< BiCGSTAB iterations of the step's solves (swirl, momentum of both phases, Theta)
   int pressure_iterations = 0;     //!< multigrid-CG iterations of the pressure correction (0: direct)
-  std::string limit;               //!< what limited dt: cfl, acoustic, packing, positivity, growth, dt_max
+  int alpha_iterations = 0;        //!< implicit solids pressure: multigrid-CG iterations of its solve (0: direct)
+  int limited_faces = 0;           //!< implicit solids pressure: faces whose correction flux the bounds limited
+  std::string limit;               //!< what limited dt: cfl, cfl_gas, acoustic, acoustic_kinetic, packing, positivity, growth, dt_max
 };
 
 //! A step that failed (non-finite field, or dt below dt_min): the cell, field and time

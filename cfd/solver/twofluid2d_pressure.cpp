@@ -39,6 +39,33 @@ double face_alpha(const Geo& G, const std::vector<double>& a, int dir, int i, in
 
 }  // namespace
 
+int CellSystem::solve(const SparsityCache& pattern, const Eigen::VectorXd& b, Eigen::VectorXd& x, const StepContext& C, double tolerance,
+                      const char* what) {
+  const RowMatrix& Ar = pattern.matrix();
+  int iterations = 0;
+  if (C.sp.pressure_solver == PressureSolver::multigrid) {
+    if (!mg) mg = std::make_unique<StructPoisson>(C.nx, C.ny);
+    if (pattern.rebuilt()) analysed = false;  // a fallback later must analyse this pattern
+    mg->tolerance = tolerance;
+    const bool solved = mg->solve(Ar, b, x);
+    iterations = mg->iterations();
+    if (solved) return iterations;
+    ++C.rep.direct_solves;  // counted like the other systems' fallbacks
+  }
+  // one pattern: the ordering and symbolic factorisation are computed once
+  if (pattern.rebuilt() || matrix.nonZeros() != Ar.nonZeros() || !analysed) {
+    matrix = Ar;
+    ldlt.analyzePattern(matrix);
+    analysed = true;
+  } else {
+    std::copy(Ar.valuePtr(), Ar.valuePtr() + Ar.nonZeros(), matrix.valuePtr());  // symmetric: row- and column-major arrays agree
+  }
+  ldlt.factorize(matrix);
+  if (ldlt.info() != Eigen::Success) throw TwoFluidFailure(fmt::format("{}: singular system at t = {} s", what, C.o.time + C.dt));
+  x = ldlt.solve(b);
+  return iterations;
+}
+
 void correct_pressure(StepContext& C) {
   const Geo& G = C.G;
   const Grid2D& g = C.g;
@@ -48,7 +75,7 @@ void correct_pressure(StepContext& C) {
   const std::vector<double>& a1 = s.alpha;  // alpha^{n+1}
   TwoFluidCache& W = C.W;
   const std::vector<double>& K = W.K;
-  const double dt = C.dt, amax = C.amax, band = C.band;
+  const double amax = C.amax, band = C.band;
   const int nx = C.nx, ny = C.ny, n = C.n;
   const std::size_t un = C.un, off = C.off, nf = C.nf;
   std::array<TwoFluidCache::Phase, 2>& ph = W.ph;
@@ -130,34 +157,9 @@ void correct_pressure(StepContext& C) {
       sink.add(0, 0, cmax);
     }
   });
-  const RowMatrix& Lr = PC.matrix();
   Eigen::VectorXd& pc = W.pc;
-  bool solved = false;
-  if (C.sp.pressure_solver == PressureSolver::multigrid) {
-    if (!W.pressure_mg) W.pressure_mg = std::make_unique<StructPoisson>(nx, ny);
-    if (W.pressure_pattern.rebuilt()) W.pressure_analysed = false;  // a fallback later must analyse this pattern
-    W.pressure_mg->tolerance = C.sp.pressure_tolerance;
-    pc.setZero(n);  // a correction: from zero
-    solved = W.pressure_mg->solve(Lr, rhs, pc);
-    C.rep.pressure_iterations = W.pressure_mg->iterations();
-    if (!solved) ++C.rep.direct_solves;  // counted like the other systems' fallbacks
-  }
-  if (!solved) {
-    // the pattern of the pressure Laplacian is the same every step: its ordering and symbolic
-    // factorisation are computed once
-    Eigen::SparseMatrix<double>& Lp = W.pressure_matrix;
-    auto& ldlt = W.pressure;
-    if (W.pressure_pattern.rebuilt() || Lp.nonZeros() != Lr.nonZeros() || !W.pressure_analysed) {
-      Lp = Lr;
-      ldlt.analyzePattern(Lp);
-      W.pressure_analysed = true;
-    } else {
-      std::copy(Lr.valuePtr(), Lr.valuePtr() + Lr.nonZeros(), Lp.valuePtr());  // symmetric: row- and column-major arrays agree
-    }
-    ldlt.factorize(Lp);
-    if (ldlt.info() != Eigen::Success) throw TwoFluidFailure(fmt::format("pressure correction: singular system at t = {} s", o.time + dt));
-    pc = ldlt.solve(rhs);
-  }
+  pc.setZero(n);  // a correction: from zero
+  C.rep.pressure_iterations = W.pressure.solve(PC, rhs, pc, C, C.sp.pressure_tolerance, "pressure correction");
   for (std::size_t c = 0; c < un; ++c) s.p[c] = o.p[c] + pc(static_cast<Eigen::Index>(c));
   // corrected velocities and fluxes (the total volume flux of each face is kept; the solids
   // part is re-evaluated upwind of the corrected solids velocity)

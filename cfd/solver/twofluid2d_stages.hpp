@@ -23,6 +23,7 @@
 namespace hsgsim::cfd::detail {
 
 using Triplets = SparsityCache::Triplets;
+struct StepContext;
 
 // Index helpers of the staggered grid.
 struct Geo {
@@ -59,6 +60,22 @@ struct Geo {
   }
 };
 
+// A symmetric positive definite system on the cells' 5-point stencil (the pressure
+// correction; the implicit solids pressure of the alpha update), solved by the spec's
+// pressure_solver: the sparse LDLT (its ordering and symbolic factorisation once a pattern) or
+// hypre's PFMG-CG (StructPoisson, its hierarchy kept across steps), whose solve that misses its
+// tolerance is redone by the LDLT and counted in the report's direct_solves
+// (twofluid2d_pressure.cpp).
+struct CellSystem {
+  Eigen::SparseMatrix<double> matrix;  // column-major, the same arrays as the pattern's (symmetric)
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+  bool analysed = false;  // the LDLT's symbolic part exists (a multigrid run may never need it)
+  std::unique_ptr<StructPoisson> mg;  // made at its first use
+  // Solves pattern.matrix() x = b; x the initial guess (multigrid). Returns the multigrid's
+  // iterations (0: direct); throws TwoFluidFailure (naming `what`) when the LDLT fails.
+  int solve(const SparsityCache& pattern, const Eigen::VectorXd& b, Eigen::VectorXd& x, const StepContext& C, double tolerance, const char* what);
+};
+
 // What a step reuses from the last one: the patterns and symbolic factorisations of its
 // sparse systems, the linear solvers' work, and the work arrays (sized by the grid), so that
 // a step allocates (almost) nothing. Filled stage by stage: the closures stage writes L .. mug,
@@ -68,10 +85,7 @@ struct TwoFluidCache {
   // LDLT (symmetric: the same arrays, so later steps copy the values only) and its symbolic
   // factorisation (once)
   SparsityCache pressure_pattern;
-  Eigen::SparseMatrix<double> pressure_matrix;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> pressure;
-  bool pressure_analysed = false;  // the LDLT's symbolic part exists (a multigrid run may never need it)
-  std::unique_ptr<StructPoisson> pressure_mg;  // the multigrid alternative (made at its first use)
+  CellSystem pressure;
   SparsityCache swirl, energy;
   std::array<SparsityCache, 2> momentum;  // solids, gas
   LinearSolver swirl_solver, energy_solver;
@@ -95,6 +109,11 @@ struct TwoFluidCache {
   };
   std::array<Phase, 2> ph;  // solids, gas
   EnergyAssembly2D ea;
+  // the implicit solids pressure of the alpha update (twofluid2d_alpha.cpp)
+  SparsityCache ap_pattern;
+  CellSystem ap_system;
+  std::vector<double> ap_net, ap_slope, ap_coef, ap_flux, ap_in, ap_out;
+  Eigen::VectorXd ap_b, ap_x;
 };
 
 // One step: the spec, the state before it (o), the state being computed (s), the work

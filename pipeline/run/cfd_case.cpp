@@ -594,6 +594,7 @@ CfdSetup cfd_setup(const Case& c) {
     s.disc.theta0 = s.theta0;
     s.checkpoint_every = c.integer("cfd.transient.checkpoint_every");
     s.bdf2 = c.string("cfd.transient.scheme") == "bdf2";
+    s.implicit_solids_pressure = c.string("cfd.transient.solids_pressure") == "implicit";
     s.pressure_solver = c.string("cfd.transient.pressure_solver") == "multigrid" ? cfd::PressureSolver::multigrid : cfd::PressureSolver::direct;
     if (s.pressure_solver == cfd::PressureSolver::multigrid && !cfd::StructPoisson::available())
       throw c.error("cfd.transient.pressure_solver", "multigrid needs hypre (libhypre-dev) at build time and this build has none; allowed: direct");

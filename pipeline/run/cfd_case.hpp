@@ -35,6 +35,7 @@ struct CfdSetup {
   cfd::PressureSolver pressure_solver = cfd::PressureSolver::direct;
   double pressure_tolerance = 1e-10;
   cfd::LinearSolver::Method velocity_solver = cfd::LinearSolver::Method::ilu;
+  bool implicit_solids_pressure = false;  //!< cfd.transient.solids_pressure = "implicit"
   double snapshot_interval = 0.05;  //!< [s]
   int cells_z = 2;                  //!< couette transient: cells along the axis
   double psi = 1.0, mean_mass = 0.0;  //!< cfd.beta0.efficiency, cfd.beta0.mean_mass (0: one particle)

@@ -250,6 +250,7 @@ int run_transient_case(const Case& c, CfdSetup& setup, const RunOptions& opt) {
     b.flow.pressure_solver = setup.pressure_solver;
     b.flow.pressure_tolerance = setup.pressure_tolerance;
     b.flow.velocity_solver = setup.velocity_solver;
+    b.flow.implicit_solids_pressure = setup.implicit_solids_pressure;
     b.flow.dt_min = setup.dt_min;
     b.flow.validate();
     return b;

@@ -86,6 +86,53 @@ TEST(DiscImpeller, ReachesAStatisticallySteadyStateAt800Rpm) {
   EXPECT_LT(p.history.back().max_alpha, cl.material().packing_limit);
 }
 
+// The implicit solids pressure lifts the acoustic limit of the step and leaves the steady
+// state as it was: the same mean plate torque (within 1 %), bed height (within 1 %) and mean
+// Theta (within 2 %) over the last steady window, no step limited by the solids-pressure wave
+// (where the explicit run has them), fewer steps, the solids volume kept.
+TEST(DiscImpeller, ImplicitSolidsPressureGivesTheSameSteadyStateInFewerSteps) {
+  const Closures cl = closures();
+  struct Result {
+    double torque = 0, bed = 0, theta = 0;
+    long steps = 0;
+    int acoustic = 0;
+  };
+  auto run = [&](bool implicit) {
+    DiscImpellerSetup d = make_disc_impeller(coarse(800), cl, Gas{});
+    d.flow.implicit_solids_pressure = implicit;
+    TransientProgress p = from_rest(d);
+    Result x;
+    TransientHooks h;
+    h.on_sample = [&](const HistoryRow& r, const TwoFluid2D&) { x.acoustic += r.limit == "acoustic"; };
+    EXPECT_EQ(run_transient(d.flow, p, control(0.01, 0.05), h), TransientEnd::steady);
+    int k = 0;
+    for (const auto& r : p.history)
+      if (r.time > p.flow.time - 0.1) {
+        x.torque += r.torque[2];
+        x.bed += r.bed_height;
+        x.theta += r.mean_theta;
+        ++k;
+      }
+    x.torque /= k;
+    x.bed /= k;
+    x.theta /= k;
+    x.steps = p.flow.step;
+    EXPECT_NEAR(p.history.back().solids_volume / p.history.front().solids_volume, 1.0, 1e-12);
+    return x;
+  };
+  const Result e = run(false), i = run(true);
+  std::printf("explicit: %ld steps (%d samples acoustic-limited), torque %.5g N m, bed %.5g m, Theta %.4g; implicit: %ld steps (%d), %.5g, %.5g, %.4g\n",
+              e.steps, e.acoustic, e.torque, e.bed, e.theta, i.steps, i.acoustic, i.torque, i.bed, i.theta);
+  EXPECT_NEAR(i.torque / e.torque, 1.0, 0.01);
+  EXPECT_NEAR(i.bed / e.bed, 1.0, 0.01);
+  EXPECT_NEAR(i.theta / e.theta, 1.0, 0.02);
+  EXPECT_GT(e.acoustic, 0);
+  EXPECT_EQ(i.acoustic, 0);
+  // at this coarse mesh the convective limit binds most steps already (8 % fewer measured;
+  // 1.8x at 16 x 48, 3.7x at 32 x 96: docs/cfd.md)
+  EXPECT_LT(static_cast<double>(i.steps), 0.95 * static_cast<double>(e.steps));
+}
+
 TEST(DiscImpeller, ARestartFromACheckpointGivesTheSameTorqueHistory) {
   const Closures cl = closures();
   DiscImpellerSetup d = make_disc_impeller(coarse(800), cl, Gas{});

@@ -3,6 +3,7 @@
 // solver; a closed box of settling beads keeps its solids volume to round-off with
 // 0 <= alpha < alpha_max at every step.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -65,7 +66,8 @@ StepReport march_to_steady(TwoFluid2D& solver, double t_max, double tol, Side si
 struct Couette2DComparison {
   double t = 0, torque_2d = 0, torque_1d = 0, d_alpha = 0, d_theta = 0, d_swirl = 0, d_volume = 0;
 };
-Couette2DComparison compare_with_1d(const Closures& cl, CouetteGeometry geom, double t_max, double tol, double abar = 0.3, int nr = 20) {
+Couette2DComparison compare_with_1d(const Closures& cl, CouetteGeometry geom, double t_max, double tol, double abar = 0.3, int nr = 20,
+                                    bool implicit_solids_pressure = false) {
   const bool annular = geom == CouetteGeometry::annular;
   const double R1 = 0.05, R2 = 0.07, omega = 120.0 * 2.0 * std::numbers::pi / 60.0;
   CouetteSpec cs;
@@ -80,7 +82,8 @@ Couette2DComparison compare_with_1d(const Closures& cl, CouetteGeometry geom, do
   const double H = 0.01;
   const Grid2D g(annular ? Geometry2D::axisymmetric : Geometry2D::cartesian, annular ? graded_edges(R1, R2, nr) : graded_edges(0.0, R2 - R1, nr),
                  graded_edges(0.0, H, 2));
-  const TwoFluidSpec sp = couette_cell(g, cl, omega, R1);
+  TwoFluidSpec sp = couette_cell(g, cl, omega, R1);
+  sp.implicit_solids_pressure = implicit_solids_pressure;
   TwoFluid2D solver(sp, TwoFluid2D::at_rest(sp, std::vector<double>(static_cast<std::size_t>(g.cells()), abar), 1e-3));
   const double V0 = solver.last().solids_volume;
   const StepReport r = march_to_steady(solver, t_max, tol, Side::west);
@@ -118,6 +121,27 @@ TEST_P(Couette2D, ReachesTheSteadyOneDimensionalProfileWithinOnePercent) {
 
 INSTANTIATE_TEST_SUITE_P(Geometries, Couette2D, ::testing::Values(CouetteGeometry::annular, CouetteGeometry::plane));
 
+// The implicit solids pressure changes how alpha gets to its steady state, not the state: the
+// dense annular cell (mean alpha 0.5, frictional near the outer wall) reaches the explicit
+// run's steady state (torque within 0.1 %; the worst deviations from the 1D profile within
+// 0.1 % of each other). At this alpha both are 1.2 % below the 1D torque with Theta 2.3 % off
+// next to the wall (the wall cell's Theta production, docs/cfd.md), so the 1D comparison is
+// asserted at that level here and at 1 % at alpha 0.3 (Couette2D above).
+TEST(Couette2D, ImplicitSolidsPressureReachesTheSameProfile) {
+  const Couette2DComparison e = compare_with_1d(closures(), CouetteGeometry::annular, 10.0, 1e-4, 0.5, 20, false);
+  const Couette2DComparison x = compare_with_1d(closures(), CouetteGeometry::annular, 10.0, 1e-4, 0.5, 20, true);
+  std::printf("annular, mean alpha 0.5: torque explicit %.6g, implicit %.6g (1D %.6g); worst alpha %.2e / %.2e, Theta %.2e / %.2e, w %.2e / %.2e; volume %.1e\n",
+              e.torque_2d, x.torque_2d, x.torque_1d, e.d_alpha, x.d_alpha, e.d_theta, x.d_theta, e.d_swirl, x.d_swirl, x.d_volume);
+  EXPECT_NEAR(x.torque_2d / e.torque_2d, 1.0, 1e-3);
+  EXPECT_NEAR(x.d_alpha, e.d_alpha, 1e-3);
+  EXPECT_NEAR(x.d_theta, e.d_theta, 1e-3);
+  EXPECT_NEAR(x.d_swirl, e.d_swirl, 1e-3);
+  EXPECT_NEAR(x.torque_2d / x.torque_1d, 1.0, 0.015);
+  EXPECT_LT(x.d_alpha, 0.01);
+  EXPECT_LT(x.d_theta, 0.03);
+  EXPECT_NEAR(x.d_volume, 0.0, 1e-12);
+}
+
 namespace {
 // A closed box (walls all round, no slip) under gravity.
 TwoFluidSpec closed_box(const Grid2D& g, const Closures& cl) {
@@ -130,12 +154,16 @@ TwoFluidSpec closed_box(const Grid2D& g, const Closures& cl) {
 }  // namespace
 
 // Beads poured as a loose layer into a closed box fall, pack and come to rest: the solids
-// volume is kept to round-off and 0 <= alpha < alpha_max after every step.
-TEST(TwoFluid2D, ClosedBoxKeepsTheSolidsVolumeAndAlphaBounded) {
+// volume is kept to round-off and 0 <= alpha < alpha_max after every step, with the solids
+// pressure explicit and implicit (whose flux limiter keeps the bounds; its steps are not
+// limited by the solids-pressure wave).
+class ClosedBox : public ::testing::TestWithParam<bool> {};
+TEST_P(ClosedBox, KeepsTheSolidsVolumeAndAlphaBounded) {
   const Closures cl = closures();
   const double amax = cl.material().packing_limit;
   const Grid2D g(Geometry2D::cartesian, graded_edges(0.0, 0.02, 8), graded_edges(0.0, 0.04, 16), 0.01);
-  const TwoFluidSpec sp = closed_box(g, cl);
+  TwoFluidSpec sp = closed_box(g, cl);
+  sp.implicit_solids_pressure = GetParam();
   std::vector<double> a(static_cast<std::size_t>(g.cells()), 0.0);
   for (int j = 0; j < g.ny(); ++j)
     for (int i = 0; i < g.nx(); ++i)
@@ -143,9 +171,10 @@ TEST(TwoFluid2D, ClosedBoxKeepsTheSolidsVolumeAndAlphaBounded) {
   TwoFluid2D solver(sp, TwoFluid2D::at_rest(sp, a, 1e-4));
   const double V0 = solver.last().solids_volume;
   double worst = 0.0, amx = 0.0, amin = 1.0;
-  int steps = 0;
+  int steps = 0, acoustic = 0;
   while (solver.state().time < 0.15) {
     const StepReport r = solver.step(0.15);
+    acoustic += r.limit == "acoustic";
     worst = std::max(worst, std::abs(r.solids_volume / V0 - 1));
     for (double x : solver.state().alpha) {
       amx = std::max(amx, x);
@@ -153,13 +182,100 @@ TEST(TwoFluid2D, ClosedBoxKeepsTheSolidsVolumeAndAlphaBounded) {
     }
     ++steps;
   }
-  std::printf("closed box: %d steps, worst solids volume change %.2e, alpha in [%.3g, %.5f], mean Theta %.3g\n", steps, worst, amin, amx,
-              solver.last().mean_theta);
+  std::printf("closed box (%s solids pressure): %d steps (%d limited by the acoustic wave), worst solids volume change %.2e, alpha in [%.3g, %.5f], mean Theta %.3g\n",
+              GetParam() ? "implicit" : "explicit", steps, acoustic, worst, amin, amx, solver.last().mean_theta);
   EXPECT_LT(worst, 1e-12);
   EXPECT_GE(amin, 0.0);
   EXPECT_LT(amx, amax);
   EXPECT_GT(amx, 0.56);  // the falling layer packs beyond its initial 0.55
+  if (GetParam()) EXPECT_EQ(acoustic, 0);
 }
+INSTANTIATE_TEST_SUITE_P(SolidsPressure, ClosedBox, ::testing::Values(false, true), [](const auto& i) { return i.param ? "implicit" : "explicit"; });
+
+// The implicit solids pressure steps beyond the explicit scheme's acoustic limit without the
+// solids-pressure wave growing: a closed box without gravity, alpha = mean + 0.01 cos(pi x / L)
+// (the box's lowest mode) + a grid-scale checkerboard of +-0.002 (the fastest wave, the one an
+// explicit step beyond its limit amplifies first), c^2 = (dp_s/dalpha) / rho_s at the start.
+//  - frictional: a dense bed (alpha 0.56, the frictional pressure's wave): every step at
+//    20 h / c (the explicit limit is 0.5 h / c). (The explicit update is stable there too: the
+//    frictional viscosity makes the bed creep rather than ring; what it is not is in the
+//    sheared dense bed of the disc impeller at 32 x 96 cells: docs/cfd.md.)
+//  - kinetic: a near-elastic granular gas (alpha 0.35, e 0.9999, cells of 10 d), where the step
+//    keeps the kinetic pressure's limit h / c_kin (kinetic_acoustic_cfl 1.0, twice the explicit
+//    0.5): the mean step at least 0.9 h / c. Without the correction the same steps amplify the
+//    checkerboard 28x and the lowest mode 3x within 100 steps (checked by hand).
+// Neither mode's amplitude ever grows, the solids volume is kept, alpha stays bounded. (The
+// correction is neutral, not dissipative: it brings every wave's effective acoustic number
+// below 1; what damps the waves here is the viscosity and the drag.)
+struct WaveCase {
+  const char* name;
+  double alpha, theta, restitution, cell, factor, least_step;  // mean alpha, Theta [m2/s2], e, cell size [m], dt_max and the least mean step [h / c]
+};
+class SolidsPressureWave : public ::testing::TestWithParam<WaveCase> {};
+TEST_P(SolidsPressureWave, ImplicitStepsBeyondTheExplicitLimitWithoutGrowth) {
+  const WaveCase w = GetParam();
+  Material mat;
+  mat.diameter = 1.8e-3;
+  mat.density = 2500;
+  mat.restitution = w.restitution;
+  ModelChoice mc;
+  mc.temperature = "transport";
+  mc.friction_params.shear_floor = 0.3;
+  const Closures cl(mat, mc);
+  const int nx = 20;
+  const double L = nx * w.cell;
+  const Grid2D g(Geometry2D::cartesian, graded_edges(0.0, L, nx), graded_edges(0.0, 2 * w.cell, 2), 0.01);
+  TwoFluidSpec sp = closed_box(g, cl);
+  sp.gravity = 0.0;
+  sp.implicit_solids_pressure = true;
+  std::vector<double> a(static_cast<std::size_t>(g.cells()));
+  for (int j = 0; j < g.ny(); ++j)
+    for (int i = 0; i < nx; ++i)
+      a[static_cast<std::size_t>(g.cell(i, j))] = w.alpha + 0.01 * std::cos(std::numbers::pi * g.xc(i) / L) + (i % 2 == 0 ? 0.002 : -0.002);
+  const double theta0 = w.theta;
+  double c2 = 0.0;
+  for (double x : a) c2 = std::max(c2, cl.pressure_slope(x, theta0) / cl.material().density);
+  const double limit = (L / nx) / std::sqrt(c2);  // h / c: the explicit scheme's step is half of it
+  const double dt = w.factor * limit;
+  sp.dt_initial = sp.dt_max = dt;
+  sp.dt_min = dt / 1000;
+  TwoFluid2D solver(sp, TwoFluid2D::at_rest(sp, a, theta0));
+  // the modes' amplitudes along the bottom row: the box's lowest cosine and the grid's
+  // checkerboard (the fastest wave, the one an explicit step beyond its limit amplifies first)
+  auto modes = [&] {
+    const auto& s = solver.state().alpha;
+    double low = 0.0, grid = 0.0, nl = 0.0;
+    for (int i = 0; i < nx; ++i) {
+      const double x = s[static_cast<std::size_t>(g.cell(i, 0))] - w.alpha, c = std::cos(std::numbers::pi * g.xc(i) / L);
+      low += x * c;
+      nl += c * c;
+      grid += x * (i % 2 == 0 ? 1.0 : -1.0);
+    }
+    return std::array<double, 2>{low / nl, grid / nx};
+  };
+  const auto m0 = modes();
+  const double V0 = solver.last().solids_volume;
+  std::array<double, 2> largest{};
+  int full_steps = 0;
+  double mean_dt = 0.0;
+  for (int k = 0; k < 100; ++k) {
+    const StepReport r = solver.step(1e9);
+    full_steps += r.dt == dt;
+    mean_dt += r.dt / 100;
+    const auto m = modes();
+    for (int q = 0; q < 2; ++q) largest[static_cast<std::size_t>(q)] = std::max(largest[static_cast<std::size_t>(q)], std::abs(m[static_cast<std::size_t>(q)]));
+    EXPECT_NEAR(r.solids_volume / V0, 1.0, 1e-12);
+  }
+  const auto m1 = modes();
+  std::printf("%s: dt_max %.3g s (%.3g h / c), %d of 100 steps at it, mean step %.3g h / c: lowest mode %.4g -> %.4g (largest %.4g), grid mode %.4g -> %.3g (largest %.4g)\n",
+              w.name, dt, w.factor, full_steps, mean_dt / limit, m0[0], m1[0], largest[0], m0[1], m1[1], largest[1]);
+  EXPECT_GE(mean_dt / limit, w.least_step);
+  EXPECT_LE(largest[0], std::abs(m0[0]) * (1 + 1e-6));
+  EXPECT_LE(largest[1], std::abs(m0[1]) * (1 + 1e-6));
+}
+INSTANTIATE_TEST_SUITE_P(Beds, SolidsPressureWave,
+                         ::testing::Values(WaveCase{"frictional", 0.56, 1e-4, 0.9, 1e-3, 20.0, 19.99}, WaveCase{"kinetic", 0.35, 1e-2, 0.9999, 0.018, 2.0, 0.9}),
+                         [](const auto& i) { return std::string(i.param.name); });
 
 // A copy of a solver mid-run carries on exactly as the original: its own work arrays and
 // patterns, built afresh, give the same numbers as the warm ones.
