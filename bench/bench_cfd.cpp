@@ -74,8 +74,10 @@ double peak_rss_bytes() {
 // spin-up, as before, would take hours at 200k cells); argument 1 picks the pressure solver
 constexpr int kWarmSteps = 50;
 void time_steps(benchmark::State& st, TwoFluidSpec sp, const TwoFluidState& s0, int cells) {
-  sp.pressure_solver = st.range(1) >= 1 ? PressureSolver::multigrid : PressureSolver::direct;
-  sp.velocity_solver = st.range(1) == 2 ? LinearSolver::Method::amg : LinearSolver::Method::ilu;
+  const auto set = st.range(1);  // 0 direct + ilu, 1 multigrid + ilu, 2 multigrid + amg; 3, 4: 0, 2 with the implicit solids pressure
+  sp.pressure_solver = set == 1 || set == 2 || set == 4 ? PressureSolver::multigrid : PressureSolver::direct;
+  sp.velocity_solver = set == 2 || set == 4 ? LinearSolver::Method::amg : LinearSolver::Method::ilu;
+  sp.implicit_solids_pressure = set >= 3;
   if (sp.pressure_solver == PressureSolver::multigrid && !StructPoisson::available()) {
     st.SkipWithError("this build has no hypre");
     return;
@@ -144,8 +146,10 @@ void BM_Couette2DStep(benchmark::State& st) {
 
 // six sizes from 512 to 200k cells (disc: cells_r x 2 cells_r; Couette: nr x nr/4), each with
 // the solvers side by side: 0 the direct pressure and ILU(0) for the rest, 1 the multigrid
-// pressure (PFMG) and ILU(0), 2 the multigrid pressure and BoomerAMG for the rest
-BENCHMARK(BM_DiscImpellerStep)->ArgsProduct({{16, 32, 64, 128, 256, 316}, {0, 1, 2}})->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Couette2DStep)->ArgsProduct({{45, 90, 180, 360, 720, 894}, {0, 1, 2}})->Unit(benchmark::kMillisecond);
+// pressure (PFMG) and ILU(0), 2 the multigrid pressure and BoomerAMG for the rest; 3 and 4 are
+// 0 and 2 with the implicit solids pressure (its steps larger: a step's cost, not a run's;
+// bench/time_to_steady.py times whole runs)
+BENCHMARK(BM_DiscImpellerStep)->ArgsProduct({{16, 32, 64, 128, 256, 316}, {0, 1, 2, 3, 4}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Couette2DStep)->ArgsProduct({{45, 90, 180, 360, 720, 894}, {0, 1, 2, 3, 4}})->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

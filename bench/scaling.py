@@ -2,7 +2,8 @@
 """The transient solver's cost per cell and step against the mesh (issue 13): each (scene, size,
 solvers) of bench_cfd's BM_DiscImpellerStep / BM_Couette2DStep in a process of its own (so that
 the peak RSS is that size's), REPS times; prints and writes the medians as CSV. Solvers: 0 the
-direct pressure + ILU(0), 1 the multigrid pressure + ILU(0), 2 the multigrid pressure + BoomerAMG.
+direct pressure + ILU(0), 1 the multigrid pressure + ILU(0), 2 the multigrid pressure + BoomerAMG;
+3 and 4 as 0 and 2 with the implicit solids pressure.
 OMP_NUM_THREADS=1 (hypre is built with OpenMP; the hand-written solvers are serial).
 Usage: bench/scaling.py BENCH_CFD OUT.csv [REPS] [SOLVERS] [SCENES]
   (e.g. build/release/bench/bench_cfd out.csv 3 0,1,2 DiscImpellerStep,Couette2DStep)"""
@@ -23,7 +24,7 @@ def one(bench, name, size, solver):
     return {k: b[k] for k in ("real_time", "us_per_cell_step", "cells", "linear_iterations", "pressure_iterations", "peak_rss_B_per_cell")}
 
 
-LABELS = {0: ("direct", "ilu"), 1: ("multigrid", "ilu"), 2: ("multigrid", "amg")}
+LABELS = {0: ("direct", "ilu"), 1: ("multigrid", "ilu"), 2: ("multigrid", "amg"), 3: ("direct", "ilu"), 4: ("multigrid", "amg")}
 
 
 def main(bench, dest, reps=3, solvers="0,1", scenes=",".join(SIZES)):
@@ -33,7 +34,8 @@ def main(bench, dest, reps=3, solvers="0,1", scenes=",".join(SIZES)):
             for solver in (int(s) for s in solvers.split(",")):
                 runs = [one(bench, name, size, solver) for _ in range(reps)]
                 med = {k: statistics.median(r[k] for r in runs) for k in runs[0]}
-                row = {"scene": name, "size": size, "pressure_solver": LABELS[solver][0], "velocity_solver": LABELS[solver][1], "cells": int(med["cells"]),
+                row = {"scene": name, "size": size, "pressure_solver": LABELS[solver][0], "velocity_solver": LABELS[solver][1],
+                       "solids_pressure": "implicit" if solver >= 3 else "explicit", "cells": int(med["cells"]),
                        "ms_per_step": med["real_time"], "us_per_cell_step": med["us_per_cell_step"],
                        "us_per_cell_step_min": min(r["us_per_cell_step"] for r in runs), "us_per_cell_step_max": max(r["us_per_cell_step"] for r in runs),
                        "linear_iterations": med["linear_iterations"], "pressure_iterations": med["pressure_iterations"],

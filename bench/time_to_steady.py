@@ -8,9 +8,11 @@ Theta) and OUT.png (wall time and steps against cells), and prints the grid conv
 three finest meshes (scripts/gci.py's Celik procedure) for each mode.
 
 Usage: bench/time_to_steady.py HSGSIM WORKDIR OUT.csv [--meshes 16,32,64,128] [--modes explicit,implicit]
+       (modes: explicit, implicit, explicit-amg, implicit-amg: the last two with the multigrid
+       pressure and BoomerAMG for the velocity systems)
        [--max-wall S] [--case CASE]
-A run whose WORKDIR/<mode>_<nr>x<nz>/ already holds a finished run (its log says "steady at")
-is read, not run again, so that a long study can be resumed; a run stopped by --max-wall
+A run whose WORKDIR/<mode>_<nr>x<nz>/ already holds a finished or stopped run is read, not run
+again, so that a long study can be resumed or collected; a run stopped by --max-wall
 (exit code 130) is reported with its step rate and the steps it would need (the steady time
 of the other mode's run of that mesh over the stopped run's mean step so far, at its rate so
 far: an estimate, in the columns estimated_steps and estimated_wall_s)."""
@@ -27,6 +29,10 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 import gci  # noqa: E402
 
 STEADY = re.compile(r"steady at t = ([0-9.eE+-]+) s after (\d+) steps \(([0-9.]+) s wall, ([0-9.]+) us/cell/step\)")
+# the modes: the solids pressure, and the solvers (the defaults: direct pressure, ilu)
+MODES = {"explicit": {"solids_pressure": "explicit"}, "implicit": {"solids_pressure": "implicit"},
+         "explicit-amg": {"solids_pressure": "explicit", "pressure_solver": "multigrid", "velocity_solver": "amg"},
+         "implicit-amg": {"solids_pressure": "implicit", "pressure_solver": "multigrid", "velocity_solver": "amg"}}
 STOPPED = re.compile(r"at t = ([0-9.eE+-]+) s \(step (\d+)\)")
 
 
@@ -37,9 +43,11 @@ def run_dir(work, mode, nr):
 def run(hsgsim, case, work, mode, nr, max_wall):
     d = run_dir(work, mode, nr)
     log = d + ".log"
-    if os.path.exists(log) and STEADY.search(open(log).read()):
-        return d, log
-    args = [hsgsim, "--set", f"cfd.mesh.cells_r={nr}", "--set", f"cfd.mesh.cells_z={3 * nr}", "--set", f"cfd.transient.solids_pressure={mode}"]
+    if os.path.exists(log) and (STEADY.search(open(log).read()) or STOPPED.search(open(log).read())):
+        return d, log  # done (finished, or stopped at --max-wall): read, not run again
+    args = [hsgsim, "--set", f"cfd.mesh.cells_r={nr}", "--set", f"cfd.mesh.cells_z={3 * nr}"]
+    for key, value in MODES[mode].items():
+        args += ["--set", f"cfd.transient.{key}={value}"]
     args += ["cfd", case, "--out", d] + (["--max-wall", str(max_wall)] if max_wall else [])
     start = time.monotonic()
     with open(log, "w") as f:

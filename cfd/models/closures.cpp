@@ -66,6 +66,18 @@ double Closures::pressure_slope(double a, double theta) const {
   return (pressure_at(std::min(a + h, m_.packing_limit - 1e-12), theta) - pressure_at(a, theta)) / h;
 }
 
+Closures::KineticWave Closures::kinetic_wave(double a, double theta) const {
+  const double h = 1e-7, e = m_.restitution, rho = m_.density, d = m_.diameter;
+  const double a1 = std::min(a + h, m_.packing_limit - 1e-12);
+  const double g0 = g0_->value(a);
+  KineticWave w;
+  w.slope = rho * theta * (p_->reduced(a1, g0_->value(a1), e) - p_->reduced(a, g0, e)) / h;
+  const ViscosityParts F = mu_->reduced(a, g0, e);
+  w.viscosity = rho * d * std::sqrt(std::max(theta, 0.0)) *
+                (4.0 / 3.0 * (F.kinetic * mean_free_path_factor(a, g0) + F.collisional) + lambda_->reduced(a, g0, e));
+  return w;
+}
+
 double Closures::equilibrium_theta(double a, double shear) const {
   const double e = m_.restitution, d = m_.diameter;
   const double g0 = g0_->value(a);

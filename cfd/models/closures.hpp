@@ -102,6 +102,14 @@ class Closures {
   //! (dp/dalpha) at fixed Theta [Pa]: the forward difference over 1e-7 (below alpha_max), as the
   //! solids-pressure wave speed and OpenFOAM's form of the pressure force take it.
   [[nodiscard]] double pressure_slope(double alpha, double theta) const;
+  //! The kinetic part of the solids-pressure wave at (alpha, Theta): the slope d p_kinetic /
+  //! d alpha at fixed Theta [Pa] (the forward difference of pressure_slope) and the viscosity
+  //! that damps a compression wave, 4/3 mu_kt + the bulk viscosity [Pa s] (the frictional parts
+  //! of both left out).
+  struct KineticWave {
+    double slope = 0, viscosity = 0;
+  };
+  [[nodiscard]] KineticWave kinetic_wave(double alpha, double theta) const;
   //! Local-equilibrium Theta [m^2/s^2] at alpha and |shear rate| [1/s].
   [[nodiscard]] double equilibrium_theta(double alpha, double shear) const;
   //! The mean-free-path limiter's factor 1 / (1 + lambda / L) at (alpha, g0); 1 when off.

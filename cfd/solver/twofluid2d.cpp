@@ -200,12 +200,19 @@ double TwoFluid2D::choose_step(double t_stop, std::string& limit, int& cell) con
       // the solids-pressure wave speed; with the implicit solids pressure only that of the
       // kinetic part (Theta's share, lagged a step), not the frictional pressure's
       const double h = std::min(spec_.grid->dx(i), spec_.grid->dy(j));
-      const double slope = cl.pressure_slope(a + spec_.alpha_floor, s_.theta[c]);
       if (spec_.implicit_solids_pressure) {
-        const double c2 = std::max(slope - cl.pressure_slope(a + spec_.alpha_floor, 0.0), 0.0) / m.density;
-        if (c2 > 0.0) take(spec_.kinetic_acoustic_cfl * h / std::sqrt(c2), "acoustic_kinetic");
+        // the wave of the kinetic pressure, damped by the viscosity (implicit): stable for
+        // dt <= tau + sqrt(tau^2 + (2 h / (pi c))^2), tau = nu / c^2 (the grid-scale wave,
+        // k = pi / h, of alpha_t = -alpha u_x, u_t = -(c^2 / alpha) alpha_x + nu u_xx with the
+        // pressure lagged and the viscosity implicit); nu = (4/3 mu_kt + lambda) / (rho_s alpha)
+        const Closures::KineticWave kw = cl.kinetic_wave(a + spec_.alpha_floor, s_.theta[c]);
+        const double c2 = std::max(kw.slope, 0.0) / m.density;
+        if (c2 > 0.0) {
+          const double tau = kw.viscosity / (m.density * (a + spec_.alpha_floor)) / c2, wave = 2.0 * h / (std::numbers::pi * std::sqrt(c2));
+          take(spec_.kinetic_acoustic_cfl * (tau + std::sqrt(tau * tau + wave * wave)), "acoustic_kinetic");
+        }
       } else {
-        const double c2 = std::max(slope, 0.0) / m.density;
+        const double c2 = std::max(cl.pressure_slope(a + spec_.alpha_floor, s_.theta[c]), 0.0) / m.density;
         if (c2 > 0.0) take(spec_.acoustic_cfl * h / std::sqrt(c2), "acoustic");
       }
     }

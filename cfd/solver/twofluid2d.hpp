@@ -104,9 +104,12 @@ struct TwoFluidSpec {
   double gravity = 0.0;        //!< acceleration along -y [m/s^2]
   double cfl = 0.4;            //!< convective limit, <= 0.5 (bounded transport)
   double acoustic_cfl = 0.5;   //!< solids-pressure limit (explicit solids pressure)
-  //! implicit solids pressure: the limit h / c_kin of the kinetic pressure's wave (c_kin^2 its
-  //! dp/dalpha / rho_s; Theta's share of the pressure is lagged a step): measured stable at 1.0
-  //! and not at 1.5 in a near-elastic granular gas, where the explicit scheme needs 0.5
+  //! implicit solids pressure: the factor on the limit of the kinetic pressure's wave (Theta's
+  //! share of the pressure is lagged a step), dt <= f (tau + sqrt(tau^2 + (2 h / (pi c))^2)),
+  //! c^2 = (dp_kinetic/dalpha) / rho_s, tau = nu / c^2, nu = (4/3 mu_kt + lambda) / (rho_s alpha):
+  //! 0.64 h / c without viscosity (measured stable to h / c and not at 1.5 h / c in a near-elastic
+  //! granular gas with cells of 10 d, where the explicit scheme needs 0.5 h / c), 2 nu / c^2 where
+  //! the viscosity damps the grid-scale wave (fine cells, dense beds)
   double kinetic_acoustic_cfl = 1.0;
   double dt_initial = 1e-5, dt_max = 1e-3, dt_min = 1e-10;  //!< [s]
   double dt_growth = 1.2;      //!< largest ratio of successive steps

@@ -24,8 +24,8 @@ namespace {
 // For a wave of number k, sigma = k dt c, the update behaves as the explicit one with the
 // acoustic number squared sigma^2 / (1 + sigma^2) < 1: stable at any step for the alpha part
 // of the wave (neutral, not dissipative; the viscosity and the drag damp it). Theta's share of
-// the kinetic pressure stays lagged a step, so the step keeps the kinetic pressure's limit
-// (TwoFluidSpec::kinetic_acoustic_cfl); the frictional pressure, which diverges at packing and
+// the kinetic pressure stays lagged a step, so the step keeps the kinetic pressure's limit,
+// damped by the viscosity (TwoFluidSpec::kinetic_acoustic_cfl); the frictional pressure, which diverges at packing and
 // sets the explicit limit in a dense bed, has none. The correction vanishes in a steady state
 // (delta = 0), so steady answers are those of the explicit scheme.
 // The bounds: the explicit update alpha_low is in [0, alpha_max) (the step's positivity and

@@ -201,9 +201,10 @@ INSTANTIATE_TEST_SUITE_P(SolidsPressure, ClosedBox, ::testing::Values(false, tru
 //    frictional viscosity makes the bed creep rather than ring; what it is not is in the
 //    sheared dense bed of the disc impeller at 32 x 96 cells: docs/cfd.md.)
 //  - kinetic: a near-elastic granular gas (alpha 0.35, e 0.9999, cells of 10 d), where the step
-//    keeps the kinetic pressure's limit h / c_kin (kinetic_acoustic_cfl 1.0, twice the explicit
-//    0.5): the mean step at least 0.9 h / c. Without the correction the same steps amplify the
-//    checkerboard 28x and the lowest mode 3x within 100 steps (checked by hand).
+//    keeps the kinetic pressure's limit damped by the viscosity (kinetic_acoustic_cfl; the
+//    explicit one is 0.5 h / c): the mean step at least 0.9 h / c (measured 1.24). Without the
+//    correction the steps of that limit amplify the checkerboard 19x and the lowest mode 1.6x
+//    within 100 steps (checked by hand).
 // Neither mode's amplitude ever grows, the solids volume is kept, alpha stays bounded. (The
 // correction is neutral, not dissipative: it brings every wave's effective acoustic number
 // below 1; what damps the waves here is the viscosity and the drag.)
