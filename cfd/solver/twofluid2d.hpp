@@ -135,7 +135,8 @@ struct TwoFluidSpec {
   //! frictional pressure's, which diverges at packing; the same steady states;
   //! twofluid2d_alpha.cpp).
   bool implicit_solids_pressure = false;
-  //! torque-fitted wall: ds/dt = (T - T_measured) / (|T_measured| slip_response), s in [0, 0.999]
+  //! torque-fitted wall: ds/dt = (T - T_measured) sign(T_measured) / (|T_measured| slip_response),
+  //! backward Euler in the wall's share of T (which falls as 1 - s), s in [0, 0.999]
   //! (where it stops at a bound the measured torque is out of reach: StepReport::slip_saturated)
   double slip_response = 0.05;  //!< [s]
 

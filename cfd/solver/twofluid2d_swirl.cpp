@@ -111,12 +111,21 @@ void solve_swirl(StepContext& C) {
     rep.torque_solids[static_cast<std::size_t>(e.side)] += t;
   }
   for (const auto& e : og.walls) rep.torque[static_cast<std::size_t>(e.side)] += e.k_cell * w(e.cell + n) + e.k_wall;
-  // a torque-fitted wall: the slip follows the torque error
+  // a torque-fitted wall: the slip follows the torque error e = (T - T_m) sign(T_m) (the wall
+  // drags less as s grows, whichever way it turns), backward Euler in the torque's direct
+  // dependence on the slip: at the cells' velocities the wall's part of the torque goes as
+  // (1 - s), de/ds = -sign(T_m) T_wall / (1 - s) <= 0, so the slip cannot ring at any step
+  // (explicit, it rang in a two-step cycle once dt |de/ds| / (|T_m| slip_response) reached 2:
+  // the disc impeller at 16 x 48 with the implicit solids pressure's 1 ms steps)
   for (int side = 0; side < 4; ++side) {
     const Boundary2D& bd = B[static_cast<std::size_t>(side)];
     if (bd.kind != BoundaryKind::wall || bd.solids.kind != WallKind::torque_fitted) continue;
-    const double Tm = bd.solids.measured_torque, Tw = rep.torque[static_cast<std::size_t>(side)];
-    const double next = o.slip + dt * (Tw - Tm) / (std::abs(Tm) * C.sp.slip_response);
+    const double Tm = bd.solids.measured_torque, Tw = rep.torque[static_cast<std::size_t>(side)], sign = Tm > 0.0 ? 1.0 : -1.0;
+    double wall_part = 0.0;
+    for (const auto& e : os.walls)
+      if (static_cast<int>(e.side) == side) wall_part += e.k_wall;
+    const double dedS = o.slip < 1.0 ? std::min(-sign * wall_part / (1.0 - o.slip), 0.0) : 0.0;
+    const double next = o.slip + dt * sign * (Tw - Tm) / (std::abs(Tm) * C.sp.slip_response - dt * dedS);
     s.slip = std::clamp(next, 0.0, 0.999);
     rep.slip_saturated = s.slip != next;
   }
