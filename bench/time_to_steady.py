@@ -57,13 +57,12 @@ def run(hsgsim, case, work, mode, nr, max_wall):
     return d, log
 
 
-def read(d, log, window):
+def read(d, log, window, n):
     with open(os.path.join(d, "history.csv")) as f:
         rows = list(csv.DictReader(f))
     limits = collections.Counter(r["dt_limit"] for r in rows[1:])
     row = {"cells": None, "steps": None, "steady_time_s": None, "wall_s": None, "us_per_cell_step": None, "finished": False,
            "mean_dt_s": None, "limits": " ".join(f"{k}:{v}" for k, v in limits.most_common())}
-    _, n = gci.size(d)
     row["cells"] = n
     m = STEADY.search(open(log).read())
     if m:
@@ -108,7 +107,7 @@ def main():
     for mode in a.modes.split(","):
         for nr in (int(x) for x in a.meshes.split(",")):
             d, log = run(a.hsgsim, a.case, a.work, mode, nr, a.max_wall)
-            r = {"mode": mode, "mesh": f"{nr}x{3 * nr}", **read(d, log, a.window)}
+            r = {"mode": mode, "mesh": f"{nr}x{3 * nr}", **read(d, log, a.window, 3 * nr * nr)}
             rows.append(r)
             print(", ".join(f"{k} {v:.5g}" if isinstance(v, float) else f"{k} {v}" for k, v in r.items()), flush=True)
     estimate(rows)

@@ -133,9 +133,13 @@ TEST(DiscImpeller, ImplicitSolidsPressureGivesTheSameSteadyStateInFewerSteps) {
   EXPECT_LT(static_cast<double>(i.steps), 0.95 * static_cast<double>(e.steps));
 }
 
-TEST(DiscImpeller, ARestartFromACheckpointGivesTheSameTorqueHistory) {
+// (both forms of the solids pressure: the implicit one's step limit and correction are functions
+// of the state alone, so a restart needs nothing the checkpoint does not hold)
+class DiscImpellerRestart : public ::testing::TestWithParam<bool> {};
+TEST_P(DiscImpellerRestart, FromACheckpointGivesTheSameTorqueHistory) {
   const Closures cl = closures();
   DiscImpellerSetup d = make_disc_impeller(coarse(800), cl, Gas{});
+  d.flow.implicit_solids_pressure = GetParam();
   TransientControl c;
   c.end_time = 0.08;
   c.sample_interval = 1e-3;
@@ -159,6 +163,7 @@ TEST(DiscImpeller, ARestartFromACheckpointGivesTheSameTorqueHistory) {
     EXPECT_EQ(saved.history[k].torque[2], whole.history[k].torque[2]) << "row " << k;
   }
 }
+INSTANTIATE_TEST_SUITE_P(SolidsPressure, DiscImpellerRestart, ::testing::Values(false, true), [](const auto& i) { return i.param ? "implicit" : "explicit"; });
 
 // The torque-fitted plate (the thesis' answer to an unknown plate friction, papers I, II): the
 // slip s settles where the plate torque is the measured one; at the steady state the torque

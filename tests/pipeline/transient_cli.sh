@@ -65,6 +65,7 @@ refused() {  # refused DIR FRAGMENT ARGS...
 }
 refused "$OUT/cut" "material.restitution: 0.9 in the checkpoint, 0.8 in the case" --set material.restitution=0.8
 refused "$OUT/cut" 'cfd.disc_impeller.speed: "800 rpm" in the checkpoint, "900 rpm" in the case' --set 'cfd.disc_impeller.speed="900 rpm"'
+refused "$OUT/cut" 'cfd.transient.solids_pressure: (not given: explicit) in the checkpoint, "implicit" in the case' --set 'cfd.transient.solids_pressure="implicit"'
 # damaged checkpoints (h5py edits copies)
 damage() {  # damage NAME PYTHON-STATEMENTS (f is the open file)
   mkdir -p "$OUT/$1" && cp "$OUT/cut/checkpoint.h5" "$OUT/$1/"
