@@ -140,10 +140,17 @@ def main():
     except ImportError:
         return
     fig, ax = plt.subplots(1, 2, figsize=(10, 4))
+    names = {"explicit": "explicit solids pressure", "implicit": "implicit solids pressure",
+             "explicit-amg": "explicit, PFMG + AMG", "implicit-amg": "implicit, PFMG + AMG"}
     for mode in a.modes.split(","):
         done = [r for r in rows if r["mode"] == mode and r["finished"]]
-        ax[0].loglog([r["cells"] for r in done], [r["wall_s"] for r in done], "o-", label=f"{mode} solids pressure")
-        ax[1].loglog([r["cells"] for r in done], [r["steps"] for r in done], "o-", label=mode)
+        est = [r for r in rows if r["mode"] == mode and "estimated_steps" in r]
+        line = ax[0].loglog([r["cells"] for r in done], [r["wall_s"] for r in done], "o-", label=names.get(mode, mode))[0]
+        ax[1].loglog([r["cells"] for r in done], [r["steps"] for r in done], "o-", color=line.get_color(), label=names.get(mode, mode))
+        if est and done:  # a stopped run: its estimate, hollow and dashed
+            for k, key in ((0, "estimated_wall_s"), (1, "estimated_steps")):
+                ax[k].loglog([done[-1]["cells"], est[0]["cells"]], [done[-1]["wall_s" if k == 0 else "steps"], est[0][key]], "o--", mfc="none",
+                             color=line.get_color(), label="estimated from a stopped run" if k == 0 else None)
     ax[0].set_xlabel("cells")
     ax[0].set_ylabel("wall time to the steady state [s]")
     ax[1].set_xlabel("cells")
