@@ -28,7 +28,7 @@ import time
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scripts"))
 import gci  # noqa: E402
 
-STEADY = re.compile(r"steady at t = ([0-9.eE+-]+) s after (\d+) steps \(([0-9.]+) s wall, ([0-9.]+) us/cell/step\)")
+STEADY = re.compile(r"(?<!NOT )steady at t = ([0-9.eE+-]+) s after (\d+) steps \(([0-9.]+) s wall, ([0-9.]+) us/cell/step\)")
 # the modes: the solids pressure, and the solvers (the defaults: direct pressure, ilu)
 MODES = {"explicit": {"solids_pressure": "explicit"}, "implicit": {"solids_pressure": "implicit"},
          "explicit-amg": {"solids_pressure": "explicit", "pressure_solver": "multigrid", "velocity_solver": "amg"},
@@ -80,7 +80,9 @@ def read(d, log, window, n):
 
 def estimate(rows):
     """For a stopped run: the steps and wall time to the steady time of the other mode's
-    finished run on its mesh, at the stopped run's mean step of the last part and its rate."""
+    finished run on its mesh, at the stopped run's mean step so far (t / steps: the early
+    steps are shorter, so this overestimates a little) and its rate so far (the process's wall
+    time, start-up included)."""
     for r in rows:
         if r["finished"] or not r["steps"]:
             continue
@@ -132,7 +134,7 @@ def main():
             g = gci.celik(h, [r[column] for r in fine])
             if g:
                 print(f"{mode}, {label}: {', '.join(f'{r[column]:.5g}' for r in fine)} (fine to coarse); order {g['order']:.2f}, "
-                      f"extrapolated {g['extrapolated']:.5g}, GCI_fine {g['gci']:.2%}{'' if g['monotone'] else ' (oscillatory)'}")
+                      f"extrapolated {g['extrapolated']:.5g}, GCI_fine {g['gci']:.2%}{'' if g['monotone'] else ' (oscillatory)'}{'' if g['converging'] else ' NOT CONVERGING'}")
     try:
         import matplotlib
         matplotlib.use("Agg")

@@ -48,7 +48,9 @@ def celik(h, f):
         p = abs(math.log(abs(e32 / e21)) + q) / math.log(r21)
     ext = (r21 ** p * f1 - f2) / (r21 ** p - 1.0)
     ea = abs((f1 - f2) / f1)
-    return {"order": p, "extrapolated": ext, "change": ea, "gci": 1.25 * ea / (r21 ** p - 1.0), "monotone": s > 0, "r21": r21, "r32": r32}
+    # the fine pair changing more than the coarse one is not convergence, whatever p says
+    return {"order": p, "extrapolated": ext, "change": ea, "gci": 1.25 * ea / (r21 ** p - 1.0), "monotone": s > 0, "r21": r21, "r32": r32,
+            "converging": abs(e21) < abs(e32)}
 
 
 def main():
@@ -71,6 +73,8 @@ def main():
             print("  two meshes give the same value: no order can be computed")
             continue
         print(f"  ratio r21 {g['r21']:.3f}, r32 {g['r32']:.3f}; {'monotone' if g['monotone'] else 'OSCILLATORY'} convergence; apparent order p {g['order']:.3f}")
+        if not g["converging"]:
+            print("  NOT CONVERGING: the fine pair differs more than the coarse pair; the order and GCI below mean nothing")
         print(f"  extrapolated {g['extrapolated']:.6g}; relative change fine-medium {g['change']:.3%}; GCI_fine {g['gci']:.3%} (+- {g['gci'] * abs(f[0]):.3g})")
 
 

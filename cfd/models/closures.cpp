@@ -72,6 +72,7 @@ Closures::KineticWave Closures::kinetic_wave(double a, double theta) const {
   const double g0 = g0_->value(a);
   KineticWave w;
   w.slope = rho * theta * (p_->reduced(a1, g0_->value(a1), e) - p_->reduced(a, g0, e)) / h;
+  if (c_.rheology != "kinetic") return w;  // a mu(I) rheology replaces mu_kt by a blend: no damping is counted on
   const ViscosityParts F = mu_->reduced(a, g0, e);
   w.viscosity = rho * d * std::sqrt(std::max(theta, 0.0)) *
                 (4.0 / 3.0 * (F.kinetic * mean_free_path_factor(a, g0) + F.collisional) + lambda_->reduced(a, g0, e));

@@ -105,7 +105,7 @@ class Closures {
   //! The kinetic part of the solids-pressure wave at (alpha, Theta): the slope d p_kinetic /
   //! d alpha at fixed Theta [Pa] (the forward difference of pressure_slope) and the viscosity
   //! that damps a compression wave, 4/3 mu_kt + the bulk viscosity [Pa s] (the frictional parts
-  //! of both left out).
+  //! of both left out; 0 with a mu(I) rheology, whose blend may replace mu_kt by less).
   struct KineticWave {
     double slope = 0, viscosity = 0;
   };

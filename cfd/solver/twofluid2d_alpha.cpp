@@ -134,6 +134,15 @@ void implicit_update(StepContext& C, const std::vector<double>& net) {
       const std::size_t c = G.c(i, j);
       s.alpha[c] = o.alpha[c] - dt * (net[c] + corr) / g.volume(i, j);
     }
+  // the fluxes that carried alpha, for the swirl's and Theta's conservative transport
+  W.ap_fs.resize(C.nf);
+  W.ap_fg.resize(C.nf);
+  for (std::size_t f = 0; f < C.nf; ++f) {
+    W.ap_fs[f] = o.flux_s[f] + dF[f];
+    W.ap_fg[f] = o.flux_g[f] - dF[f];
+  }
+  C.flux_s = &W.ap_fs;
+  C.flux_g = &W.ap_fg;
 }
 
 }  // namespace

@@ -71,7 +71,7 @@ void solve_energy_stage(StepContext& C) {
     ea.rhs.resize(un);
     const double c3 = 1.5 * rs;
     ea.convection.resize(nf);
-    for (std::size_t f = 0; f < nf; ++f) ea.convection[f] = c3 * o.flux_s[f];
+    for (std::size_t f = 0; f < nf; ++f) ea.convection[f] = c3 * (*C.flux_s)[f];  // the fluxes that carried alpha
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
         const auto uc = static_cast<std::size_t>(g.cell(i, j));

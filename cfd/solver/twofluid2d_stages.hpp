@@ -113,6 +113,7 @@ struct TwoFluidCache {
   SparsityCache ap_pattern;
   CellSystem ap_system;
   std::vector<double> ap_net, ap_slope, ap_coef, ap_flux, ap_in, ap_out;
+  std::vector<double> ap_fs, ap_fg;  // this step's transport fluxes: the last step's plus (solids) and minus (gas) the correction
   Eigen::VectorXd ap_b, ap_x;
 };
 
@@ -125,7 +126,7 @@ struct StepContext {
         off(G.nxf()), nf(G.nxf() + G.nyf()), o(before), s(after), W(work), rep(report), dt(step),
         bdf2(spec.bdf2 && !before.prev_ws.empty() && before.dt > 0.0), om(bdf2 ? dt / before.dt : 0.0),
         a0(bdf2 ? (1.0 + 2.0 * om) / (1.0 + om) : 1.0), a1c(bdf2 ? -(1.0 + om) : -1.0), a2(bdf2 ? om * om / (1.0 + om) : 0.0),
-        alpha_form(cl.choice().solids_pressure_gradient == "alpha") {}
+        alpha_form(cl.choice().solids_pressure_gradient == "alpha"), flux_s(&before.flux_s), flux_g(&before.flux_g) {}
 
   const TwoFluidSpec& sp;
   const Geo G;
@@ -146,6 +147,13 @@ struct StepContext {
   const bool bdf2;
   const double om, a0, a1c, a2;
   const bool alpha_form;  // solids-pressure force -(dp_s/dalpha) grad alpha
+  // The volume fluxes [m^3/s] that carry alpha from n to n+1 (x-faces then y-faces): the last
+  // step's, and with the implicit solids pressure the limited correction added to the solids'
+  // and taken from the gas' (the mixture's volume flux unchanged). The stages whose inertia is
+  // conservative, (alpha^{n+1} phi^{n+1} - alpha^n phi^n) / dt (swirl, Theta), convect with
+  // these, so that a uniform phi stays uniform. Set by update_alpha.
+  const std::vector<double>* flux_s;
+  const std::vector<double>* flux_g;
 
   // the side whose face this is: x on the x-edges or y on the y-edges
   [[nodiscard]] const Boundary2D& side_of(double x, double y) const {

@@ -81,10 +81,11 @@ void solve_swirl(StepContext& C) {
       T.emplace_back(o_ + P, o_ + N, mm * lN);
     }
   };
+  const std::vector<double>&Fs = *C.flux_s, &Fg = *C.flux_g;  // the fluxes that carried alpha
   for (int j = 0; j < ny; ++j)
-    for (int i = 1; i < nx; ++i) convect(g.cell(i - 1, j), g.cell(i, j), i - 1, i, o.flux_s[G.ux(i, j)], o.flux_g[G.ux(i, j)]);
+    for (int i = 1; i < nx; ++i) convect(g.cell(i - 1, j), g.cell(i, j), i - 1, i, Fs[G.ux(i, j)], Fg[G.ux(i, j)]);
   for (int j = 1; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) convect(g.cell(i, j - 1), g.cell(i, j), i, i, o.flux_s[off + G.vy(i, j)], o.flux_g[off + G.vy(i, j)]);
+    for (int i = 0; i < nx; ++i) convect(g.cell(i, j - 1), g.cell(i, j), i, i, Fs[off + G.vy(i, j)], Fg[off + G.vy(i, j)]);
   // gas through an open top: angular momentum leaves with outflow (inflow carries none)
   if (B[3].kind == BoundaryKind::open)
     for (int i = 0; i < nx; ++i) {

@@ -88,8 +88,9 @@ TEST(DiscImpeller, ReachesAStatisticallySteadyStateAt800Rpm) {
 
 // The implicit solids pressure lifts the acoustic limit of the step and leaves the steady
 // state as it was: the same mean plate torque (within 1 %), bed height (within 1 %) and mean
-// Theta (within 2 %) over the last steady window, no step limited by the solids-pressure wave
-// (where the explicit run has them), fewer steps, the solids volume kept.
+// Theta (within 2 %) over the last steady window, no sample limited by the solids-pressure wave
+// (where the explicit run has them; not by the kinetic part's damped limit either), fewer
+// steps, the solids volume kept.
 TEST(DiscImpeller, ImplicitSolidsPressureGivesTheSameSteadyStateInFewerSteps) {
   const Closures cl = closures();
   struct Result {
@@ -103,7 +104,7 @@ TEST(DiscImpeller, ImplicitSolidsPressureGivesTheSameSteadyStateInFewerSteps) {
     TransientProgress p = from_rest(d);
     Result x;
     TransientHooks h;
-    h.on_sample = [&](const HistoryRow& r, const TwoFluid2D&) { x.acoustic += r.limit == "acoustic"; };
+    h.on_sample = [&](const HistoryRow& r, const TwoFluid2D&) { x.acoustic += r.limit.rfind("acoustic", 0) == 0; };  // acoustic, acoustic_kinetic
     EXPECT_EQ(run_transient(d.flow, p, control(0.01, 0.05), h), TransientEnd::steady);
     int k = 0;
     for (const auto& r : p.history)

@@ -155,8 +155,8 @@ TwoFluidSpec closed_box(const Grid2D& g, const Closures& cl) {
 
 // Beads poured as a loose layer into a closed box fall, pack and come to rest: the solids
 // volume is kept to round-off and 0 <= alpha < alpha_max after every step, with the solids
-// pressure explicit and implicit (whose flux limiter keeps the bounds; its steps are not
-// limited by the solids-pressure wave).
+// pressure explicit and implicit (whose flux limiter acts at the layer's edges and keeps the
+// bounds; its steps are not limited by the solids-pressure wave).
 class ClosedBox : public ::testing::TestWithParam<bool> {};
 TEST_P(ClosedBox, KeepsTheSolidsVolumeAndAlphaBounded) {
   const Closures cl = closures();
@@ -171,10 +171,11 @@ TEST_P(ClosedBox, KeepsTheSolidsVolumeAndAlphaBounded) {
   TwoFluid2D solver(sp, TwoFluid2D::at_rest(sp, a, 1e-4));
   const double V0 = solver.last().solids_volume;
   double worst = 0.0, amx = 0.0, amin = 1.0;
-  int steps = 0, acoustic = 0;
+  int steps = 0, acoustic = 0, limited = 0;
   while (solver.state().time < 0.15) {
     const StepReport r = solver.step(0.15);
-    acoustic += r.limit == "acoustic";
+    acoustic += r.limit.rfind("acoustic", 0) == 0;  // acoustic, acoustic_kinetic
+    limited += r.limited_faces;
     worst = std::max(worst, std::abs(r.solids_volume / V0 - 1));
     for (double x : solver.state().alpha) {
       amx = std::max(amx, x);
@@ -184,11 +185,15 @@ TEST_P(ClosedBox, KeepsTheSolidsVolumeAndAlphaBounded) {
   }
   std::printf("closed box (%s solids pressure): %d steps (%d limited by the acoustic wave), worst solids volume change %.2e, alpha in [%.3g, %.5f], mean Theta %.3g\n",
               GetParam() ? "implicit" : "explicit", steps, acoustic, worst, amin, amx, solver.last().mean_theta);
+  std::printf("  faces whose correction flux the bounds limited: %d\n", limited);
   EXPECT_LT(worst, 1e-12);
   EXPECT_GE(amin, 0.0);
   EXPECT_LT(amx, amax);
   EXPECT_GT(amx, 0.56);  // the falling layer packs beyond its initial 0.55
-  if (GetParam()) EXPECT_EQ(acoustic, 0);
+  if (GetParam()) {
+    EXPECT_EQ(acoustic, 0);
+    EXPECT_GT(limited, 0);  // the falling layer's edges: the limiter acts (measured 10425 faces over the run), and the bounds hold
+  }
 }
 INSTANTIATE_TEST_SUITE_P(SolidsPressure, ClosedBox, ::testing::Values(false, true), [](const auto& i) { return i.param ? "implicit" : "explicit"; });
 
@@ -240,7 +245,15 @@ TEST_P(SolidsPressureWave, ImplicitStepsBeyondTheExplicitLimitWithoutGrowth) {
   const double dt = w.factor * limit;
   sp.dt_initial = sp.dt_max = dt;
   sp.dt_min = dt / 1000;
-  TwoFluid2D solver(sp, TwoFluid2D::at_rest(sp, a, theta0));
+  // every wall and both phases move out of plane at w0: the out-of-plane velocity must stay w0
+  // everywhere (Galilean invariance), which the swirl's conservative transport keeps only if it
+  // convects with the fluxes that carried alpha, correction included
+  const double w0 = 0.5;
+  for (auto& b : sp.boundary) b.speed = w0;
+  TwoFluidState s0 = TwoFluid2D::at_rest(sp, a, theta0);
+  s0.ws.assign(s0.ws.size(), w0);
+  s0.wg.assign(s0.wg.size(), w0);
+  TwoFluid2D solver(sp, s0);
   // the modes' amplitudes along the bottom row: the box's lowest cosine and the grid's
   // checkerboard (the fastest wave, the one an explicit step beyond its limit amplifies first)
   auto modes = [&] {
@@ -257,12 +270,15 @@ TEST_P(SolidsPressureWave, ImplicitStepsBeyondTheExplicitLimitWithoutGrowth) {
   const auto m0 = modes();
   const double V0 = solver.last().solids_volume;
   std::array<double, 2> largest{};
-  int full_steps = 0;
-  double mean_dt = 0.0;
+  int full_steps = 0, limited = 0;
+  double mean_dt = 0.0, w_off = 0.0;
   for (int k = 0; k < 100; ++k) {
     const StepReport r = solver.step(1e9);
     full_steps += r.dt == dt;
+    limited += r.limited_faces;
     mean_dt += r.dt / 100;
+    for (std::size_t c = 0; c < solver.state().ws.size(); ++c)
+      w_off = std::max({w_off, std::abs(solver.state().ws[c] / w0 - 1.0), std::abs(solver.state().wg[c] / w0 - 1.0)});
     const auto m = modes();
     for (int q = 0; q < 2; ++q) largest[static_cast<std::size_t>(q)] = std::max(largest[static_cast<std::size_t>(q)], std::abs(m[static_cast<std::size_t>(q)]));
     EXPECT_NEAR(r.solids_volume / V0, 1.0, 1e-12);
@@ -270,6 +286,8 @@ TEST_P(SolidsPressureWave, ImplicitStepsBeyondTheExplicitLimitWithoutGrowth) {
   const auto m1 = modes();
   std::printf("%s: dt_max %.3g s (%.3g h / c), %d of 100 steps at it, mean step %.3g h / c: lowest mode %.4g -> %.4g (largest %.4g), grid mode %.4g -> %.3g (largest %.4g)\n",
               w.name, dt, w.factor, full_steps, mean_dt / limit, m0[0], m1[0], largest[0], m0[1], m1[1], largest[1]);
+  std::printf("  out-of-plane velocity off w0 by %.2e at most; %d faces flux-limited\n", w_off, limited);
+  EXPECT_LT(w_off, 1e-9);
   EXPECT_GE(mean_dt / limit, w.least_step);
   EXPECT_LE(largest[0], std::abs(m0[0]) * (1 + 1e-6));
   EXPECT_LE(largest[1], std::abs(m0[1]) * (1 + 1e-6));
