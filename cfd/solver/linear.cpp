@@ -187,15 +187,19 @@ bool LinearSolver::solve(const RowMatrix& A, const Eigen::VectorXd& b, Eigen::Ve
   const bool ilu = ilu_.factorize(A) && bicgstab(A, b, x);
   if (fallback_) iterations_ += amg_->iterations();  // the failed AMG's iterations count too
   if (ilu) return true;
+  x = guess_;
+  return solve_direct(A, b, x);
+}
+
+bool LinearSolver::solve_direct(const RowMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   direct_ = true;
   const Eigen::SparseMatrix<double> C = A;
   Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(C);
-  if (lu.info() != Eigen::Success) {
-    x = guess_;
-    return false;
-  }
-  x = lu.solve(b);
-  return x.allFinite();
+  if (lu.info() != Eigen::Success) return false;  // x left as it was
+  Eigen::VectorXd y = lu.solve(b);
+  if (!y.allFinite()) return false;
+  x = std::move(y);
+  return true;
 }
 
 }  // namespace hsgsim::cfd

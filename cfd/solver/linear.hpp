@@ -66,6 +66,9 @@ class LinearSolver {
   //! Solves A x = b (A row-major and compressed), x the initial guess on entry. Returns false
   //! only when the direct fallback fails as well (singular or non-finite).
   bool solve(const RowMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x);
+  //! Solves A x = b by the sparse LU alone (used_direct() is then true); false when it fails
+  //! (singular or non-finite; x unchanged).
+  bool solve_direct(const RowMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x);
   //! The last solve: BiCGSTAB iterations, and whether the sparse LU was used.
   [[nodiscard]] int iterations() const { return iterations_; }
   [[nodiscard]] bool used_direct() const { return direct_; }

@@ -149,6 +149,13 @@ void solve_energy_stage(StepContext& C) {
     th = Eigen::Map<const Eigen::VectorXd>(o.theta.data(), n);
     if (!solve_system(W.energy_solver, A, W.eb, th, rep, C.sp.velocity_solver))
       throw TwoFluidFailure(fmt::format("granular energy: singular system at t = {} s", o.time + dt));
+    // the M-matrix with a positive right side has a positive solution; an iterative solve to its
+    // relative tolerance can still land a cell of tiny Theta at or below 0 (seen with AMG at the
+    // implicit solids pressure's first steps): then the sparse LU solves it exactly (counted)
+    if (th.minCoeff() <= 0.0) {
+      if (!W.energy_solver.solve_direct(A, W.eb, th)) throw TwoFluidFailure(fmt::format("granular energy: singular system at t = {} s", o.time + dt));
+      ++rep.direct_solves;
+    }
     for (std::size_t c = 0; c < un; ++c) s.theta[c] = th(static_cast<Eigen::Index>(c));
   }
 }
