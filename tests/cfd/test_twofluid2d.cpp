@@ -207,7 +207,7 @@ INSTANTIATE_TEST_SUITE_P(SolidsPressure, ClosedBox, ::testing::Values(false, tru
 //    sheared dense bed of the disc impeller at 32 x 96 cells: docs/cfd.md.)
 //  - kinetic: a near-elastic granular gas (alpha 0.35, e 0.9999, cells of 10 d), where the step
 //    keeps the kinetic pressure's limit damped by the viscosity (kinetic_acoustic_cfl; the
-//    explicit one is 0.5 h / c): the mean step at least 0.9 h / c (measured 1.24). Without the
+//    explicit one is 0.5 h / c): the mean step at least 0.9 h / c (measured 1.25). Without the
 //    correction the steps of that limit amplify the checkerboard 19x and the lowest mode 1.6x
 //    within 100 steps (checked by hand).
 // Neither mode's amplitude ever grows, the solids volume is kept, alpha stays bounded. (The
