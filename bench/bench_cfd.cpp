@@ -89,16 +89,18 @@ void time_steps(benchmark::State& st, TwoFluidSpec sp, const TwoFluidState& s0, 
     started = warm.state();
   }
   TwoFluid2D solver(sp, started);
-  double iterations = 0.0, pressure = 0.0, fallbacks = 0.0;
+  double iterations = 0.0, pressure = 0.0, alpha = 0.0, fallbacks = 0.0;
   for (auto _ : st) {
     const StepReport r = solver.step(1e9);
     iterations += r.linear_iterations;
     pressure += r.pressure_iterations;
+    alpha += r.alpha_iterations;
     fallbacks += r.direct_solves;
     benchmark::DoNotOptimize(r);
   }
   st.counters["linear_iterations"] = benchmark::Counter(iterations, benchmark::Counter::kAvgIterations);
   st.counters["pressure_iterations"] = benchmark::Counter(pressure, benchmark::Counter::kAvgIterations);
+  st.counters["alpha_iterations"] = benchmark::Counter(alpha, benchmark::Counter::kAvgIterations);  // the implicit solids pressure's multigrid-CG
   st.counters["direct_fallbacks"] = fallbacks;
   st.counters["us_per_cell_step"] = benchmark::Counter(static_cast<double>(st.iterations()) * cells * 1e-6,
                                                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);

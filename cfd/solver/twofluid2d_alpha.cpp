@@ -47,38 +47,32 @@ void implicit_update(StepContext& C, const std::vector<double>& net) {
   std::vector<double>& slope = W.ap_slope;
   slope.resize(un);
   for (std::size_t c = 0; c < un; ++c) slope[c] = std::max(C.cl.pressure_slope(o.alpha[c] + C.eps, o.theta[c]), 0.0);
+  // every interior face once, x-faces then y-faces: f(face, low cell, high cell, A / distance)
+  auto interior_faces = [&](auto&& f) {
+    for (int j = 0; j < ny; ++j)
+      for (int i = 1; i < nx; ++i) f(G.ux(i, j), G.c(i - 1, j), G.c(i, j), g.area_x(i, j) / (g.xc(i) - g.xc(i - 1)));
+    for (int j = 1; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) f(off + G.vy(i, j), G.c(i, j - 1), G.c(i, j), g.area_y(i, j) / (g.yc(j) - g.yc(j - 1)));
+  };
   std::vector<double>& Gf = W.ap_coef;
   Gf.assign(C.nf, 0.0);
-  for (int j = 0; j < ny; ++j)
-    for (int i = 1; i < nx; ++i)
-      Gf[G.ux(i, j)] = g.area_x(i, j) / (g.xc(i) - g.xc(i - 1)) * dt / C.rs * 0.5 * (slope[G.c(i - 1, j)] + slope[G.c(i, j)]);
-  for (int j = 1; j < ny; ++j)
-    for (int i = 0; i < nx; ++i)
-      Gf[off + G.vy(i, j)] = g.area_y(i, j) / (g.yc(j) - g.yc(j - 1)) * dt / C.rs * 0.5 * (slope[G.c(i, j - 1)] + slope[G.c(i, j)]);
+  interior_faces([&](std::size_t f, std::size_t lo, std::size_t hi, double ad) { Gf[f] = ad * dt / C.rs * 0.5 * (slope[lo] + slope[hi]); });
 
   Eigen::VectorXd& b = W.ap_b;
   b.resize(n);
   W.ap_pattern.assemble(n, [&](SparsityCache& sink) {
-    auto link = [&](int P, int N, double c) {
-      sink.add(P, P, c);
-      sink.add(N, N, c);
-      sink.add(P, N, -c);
-      sink.add(N, P, -c);
-    };
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
         const int c = g.cell(i, j);
         sink.add(c, c, g.volume(i, j) / dt);
         b(c) = -net[static_cast<std::size_t>(c)];
       }
-    for (int j = 0; j < ny; ++j)
-      for (int i = 1; i < nx; ++i) link(g.cell(i - 1, j), g.cell(i, j), Gf[G.ux(i, j)]);
-    for (int j = 1; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) link(g.cell(i, j - 1), g.cell(i, j), Gf[off + G.vy(i, j)]);
+    interior_faces([&](std::size_t f, std::size_t lo, std::size_t hi, double) { add_link(sink, static_cast<int>(lo), static_cast<int>(hi), Gf[f]); });
   });
   Eigen::VectorXd& d = W.ap_x;
-  if (d.size() != n) d.setZero(n);
-  for (int c = 0; c < n; ++c) d(c) = -dt * net[static_cast<std::size_t>(c)] / g.volume(c % nx, c / nx);  // the explicit increment
+  d.resize(n);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) d(g.cell(i, j)) = -dt * net[G.c(i, j)] / g.volume(i, j);  // the explicit increment
   C.rep.alpha_iterations = W.ap_system.solve(W.ap_pattern, b, d, C, 1e-8, "implicit solids pressure");
 
   // the correction fluxes (+x, +y), their in- and outflow per cell, Zalesak's limiter
@@ -87,21 +81,12 @@ void implicit_update(StepContext& C, const std::vector<double>& net) {
   std::vector<double>&pin = W.ap_in, &pout = W.ap_out;
   pin.assign(un, 0.0);
   pout.assign(un, 0.0);
-  auto account = [&](std::size_t f, std::size_t lo, std::size_t hi, double flux) {
+  interior_faces([&](std::size_t f, std::size_t lo, std::size_t hi, double) {
+    const double flux = -Gf[f] * (d(static_cast<Eigen::Index>(hi)) - d(static_cast<Eigen::Index>(lo)));
     dF[f] = flux;
     (flux > 0.0 ? pin[hi] : pin[lo]) += std::abs(flux);
     (flux > 0.0 ? pout[lo] : pout[hi]) += std::abs(flux);
-  };
-  for (int j = 0; j < ny; ++j)
-    for (int i = 1; i < nx; ++i) {
-      const std::size_t lo = G.c(i - 1, j), hi = G.c(i, j), f = G.ux(i, j);
-      account(f, lo, hi, -Gf[f] * (d(static_cast<Eigen::Index>(hi)) - d(static_cast<Eigen::Index>(lo))));
-    }
-  for (int j = 1; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      const std::size_t lo = G.c(i, j - 1), hi = G.c(i, j), f = off + G.vy(i, j);
-      account(f, lo, hi, -Gf[f] * (d(static_cast<Eigen::Index>(hi)) - d(static_cast<Eigen::Index>(lo))));
-    }
+  });
   // R+ (inflow allowed), R- (outflow allowed) per cell, from the explicit update alpha_low
   std::vector<double>&rp = W.ap_in, &rm = W.ap_out;  // overwritten in place: pin, pout read first
   for (int j = 0; j < ny; ++j)
@@ -115,17 +100,13 @@ void implicit_update(StepContext& C, const std::vector<double>& net) {
       rm[c] = pout[c] > qm ? qm / pout[c] : 1.0;
     }
   int limited = 0;
-  auto limit = [&](std::size_t f, std::size_t lo, std::size_t hi) {
+  interior_faces([&](std::size_t f, std::size_t lo, std::size_t hi, double) {
     const double l = dF[f] > 0.0 ? std::min(rm[lo], rp[hi]) : std::min(rp[lo], rm[hi]);
     if (l < 1.0) {
       dF[f] *= l;
       ++limited;
     }
-  };
-  for (int j = 0; j < ny; ++j)
-    for (int i = 1; i < nx; ++i) limit(G.ux(i, j), G.c(i - 1, j), G.c(i, j));
-  for (int j = 1; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) limit(off + G.vy(i, j), G.c(i, j - 1), G.c(i, j));
+  });
   C.rep.limited_faces = limited;
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) {

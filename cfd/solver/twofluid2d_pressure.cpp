@@ -124,12 +124,6 @@ void correct_pressure(StepContext& C) {
   double cmax = 0.0;
   for (double c : coef) cmax = std::max(cmax, c);
   PC.assemble(n, [&](SparsityCache& sink) {
-    auto link = [&](int P, int N, double c) {
-      sink.add(P, P, c);
-      sink.add(N, N, c);
-      sink.add(P, N, -c);
-      sink.add(N, P, -c);
-    };
     rhs.setZero(n);
     for (int j = 0; j < ny; ++j)
       for (int i = 1; i < nx; ++i) {
@@ -137,7 +131,7 @@ void correct_pressure(StepContext& C) {
         const double F = total_flux(f, us[f], ug[f], g.area_x(i, j));
         rhs(g.cell(i - 1, j)) -= F;
         rhs(g.cell(i, j)) += F;
-        link(g.cell(i - 1, j), g.cell(i, j), coef[f]);
+        add_link(sink, g.cell(i - 1, j), g.cell(i, j), coef[f]);
       }
     for (int j = 1; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
@@ -145,7 +139,7 @@ void correct_pressure(StepContext& C) {
         const double F = total_flux(f, vs[G.vy(i, j)], vg[G.vy(i, j)], g.area_y(i, j));
         rhs(g.cell(i, j - 1)) -= F;
         rhs(g.cell(i, j)) += F;
-        link(g.cell(i, j - 1), g.cell(i, j), coef[f]);
+        add_link(sink, g.cell(i, j - 1), g.cell(i, j), coef[f]);
       }
     if (open_top)
       for (int i = 0; i < nx; ++i) {

@@ -60,6 +60,15 @@ struct Geo {
   }
 };
 
+// The coupling c between cells P and N of a cell system (the pressure correction, the implicit
+// solids pressure): +c on both diagonals, -c off them, in this order (a SparsityCache pattern).
+inline void add_link(SparsityCache& sink, int P, int N, double c) {
+  sink.add(P, P, c);
+  sink.add(N, N, c);
+  sink.add(P, N, -c);
+  sink.add(N, P, -c);
+}
+
 // A symmetric positive definite system on the cells' 5-point stencil (the pressure
 // correction; the implicit solids pressure of the alpha update), solved by the spec's
 // pressure_solver: the sparse LDLT (its ordering and symbolic factorisation once a pattern) or
