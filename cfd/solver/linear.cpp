@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include <Eigen/SparseLU>
 
@@ -105,6 +106,11 @@ void Ilu0::solve_in_place(Eigen::VectorXd& x) const {
   }
 }
 
+void LinearSolver::precondition(const RowMatrix& A, Eigen::VectorXd& x) {
+  if (use_pfmg_) pfmg_->apply(A, x);
+  else ilu_.solve_in_place(x);
+}
+
 // Right-preconditioned BiCGSTAB (van der Vorst 1992) with a restart when r0 . r vanishes.
 bool LinearSolver::bicgstab(const RowMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   const auto n = A.rows();
@@ -138,7 +144,7 @@ bool LinearSolver::bicgstab(const RowMatrix& A, const Eigen::VectorXd& b, Eigen:
     const double beta = (rho / rho_old) * (alpha / w);
     p_ = r_ + beta * (p_ - w * v_);
     y_ = p_;
-    ilu_.solve_in_place(y_);
+    precondition(A, y_);
     spmv(A, y_, v_);
     const double den = r0_.dot(v_);
     if (den == 0.0 || !std::isfinite(den)) return false;
@@ -149,7 +155,7 @@ bool LinearSolver::bicgstab(const RowMatrix& A, const Eigen::VectorXd& b, Eigen:
       return x.allFinite();
     }
     z_ = s_;
-    ilu_.solve_in_place(z_);
+    precondition(A, z_);
     spmv(A, z_, t_);
     const double tt = t_.squaredNorm();
     w = tt > 0.0 ? t_.dot(s_) / tt : 0.0;
@@ -163,7 +169,7 @@ bool LinearSolver::bicgstab(const RowMatrix& A, const Eigen::VectorXd& b, Eigen:
 }
 
 bool LinearSolver::solve(const RowMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x) {
-  iterations_ = 0;
+  iterations_ = mg_iterations_ = 0;
   direct_ = fallback_ = false;
   if (!A.isCompressed()) {
     RowMatrix c = A;
@@ -172,6 +178,23 @@ bool LinearSolver::solve(const RowMatrix& A, const Eigen::VectorXd& b, Eigen::Ve
   }
   if (x.size() != A.rows()) x.setZero(A.rows());
   guess_ = x;
+  if (method == Method::pfmg) {
+    const auto same_blocks = [&] {
+      const auto& o = pfmg_->blocks();
+      return o.size() == blocks.size() && std::equal(o.begin(), o.end(), blocks.begin(), [](const GridBlock& a, const GridBlock& c) {
+               return a.offset == c.offset && a.nx == c.nx && a.ny == c.ny && a.multigrid == c.multigrid;
+             });
+    };
+    if (!pfmg_ || !same_blocks()) pfmg_ = std::make_unique<StructBlockPreconditioner>(blocks);
+    if (pfmg_->size() != A.rows()) throw std::invalid_argument("LinearSolver: the pfmg blocks do not tile the system");
+    use_pfmg_ = pfmg_->setup(A);
+    const bool ok = use_pfmg_ && bicgstab(A, b, x);
+    use_pfmg_ = false;
+    if (ok) return true;
+    fallback_ = true;
+    mg_iterations_ = iterations_;
+    x = guess_;
+  }
   if (method == Method::amg) {
     if (!amg_ || A.rows() != amg_->size()) amg_ = std::make_unique<AmgSolver>(static_cast<int>(A.rows()));
     amg_->tolerance = tolerance;
@@ -185,7 +208,7 @@ bool LinearSolver::solve(const RowMatrix& A, const Eigen::VectorXd& b, Eigen::Ve
     x = guess_;
   }
   const bool ilu = ilu_.factorize(A) && bicgstab(A, b, x);
-  if (fallback_) iterations_ += amg_->iterations();  // the failed AMG's iterations count too
+  if (fallback_) iterations_ += method == Method::amg ? amg_->iterations() : mg_iterations_;  // the failed multigrid's iterations count too
   if (ilu) return true;
   x = guess_;
   return solve_direct(A, b, x);

@@ -15,6 +15,8 @@
 
 #include <Eigen/SparseCore>
 
+#include "cfd/solver/struct_mg.hpp"
+
 namespace hsgsim::cfd {
 
 using RowMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor>;
@@ -59,9 +61,13 @@ class LinearSolver {
   double tolerance = 1e-6;   //!< relative residual |b - A x| / |b|
   int max_iterations = 100;  //!< BiCGSTAB iterations before the LU takes over
   //! ilu: BiCGSTAB + ILU(0) (hand-written, no library); amg: BiCGSTAB + hypre's BoomerAMG
-  //! (cfd/solver/amg.hpp), ILU-BiCGSTAB and then the LU as its fallbacks.
-  enum class Method { ilu, amg };
+  //! (cfd/solver/amg.hpp); pfmg: BiCGSTAB + a block Gauss-Seidel sweep with one PFMG V-cycle
+  //! per structured block (cfd/solver/struct_mg.hpp; needs `blocks`). For amg and pfmg,
+  //! ILU-BiCGSTAB and then the LU are the fallbacks.
+  enum class Method { ilu, amg, pfmg };
   Method method = Method::ilu;
+  //! pfmg: the system's structured blocks, in order (ignored by the other methods).
+  std::vector<GridBlock> blocks;
 
   //! Solves A x = b (A row-major and compressed), x the initial guess on entry. Returns false
   //! only when the direct fallback fails as well (singular or non-finite).
@@ -78,10 +84,13 @@ class LinearSolver {
 
  private:
   bool bicgstab(const RowMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x);
+  void precondition(const RowMatrix& A, Eigen::VectorXd& x);
   Ilu0 ilu_;
   std::unique_ptr<AmgSolver> amg_;
+  std::unique_ptr<StructBlockPreconditioner> pfmg_;
+  bool use_pfmg_ = false;  // the preconditioner of the running bicgstab
   Eigen::VectorXd r_, r0_, p_, v_, y_, s_, z_, t_, guess_;
-  int iterations_ = 0;
+  int iterations_ = 0, mg_iterations_ = 0;  // (the latter: a failed pfmg solve's)
   bool direct_ = false, fallback_ = false;
 };
 

@@ -39,6 +39,8 @@ void TwoFluidSpec::validate() const {
   range("pressure_tolerance", pressure_tolerance, 0.0, 1e-3);
   if (velocity_solver == LinearSolver::Method::amg && !AmgSolver::available())
     throw std::invalid_argument("two-fluid solver: the algebraic multigrid needs hypre (libhypre-dev) at build time; this build has none; allowed: ilu");
+  if (velocity_solver == LinearSolver::Method::pfmg && !StructBlockPreconditioner::available())
+    throw std::invalid_argument("two-fluid solver: the pfmg velocity solver needs hypre (libhypre-dev) at build time; this build has none; allowed: ilu");
   if (pressure_solver == PressureSolver::multigrid && !StructPoisson::available())
     throw std::invalid_argument("two-fluid solver: the multigrid pressure solver needs hypre (libhypre-dev) at build time; this build has none; allowed: direct");
   if (!(gravity >= 0.0) || !std::isfinite(gravity))

@@ -147,11 +147,21 @@ void solve_energy_stage(StepContext& C) {
     const RowMatrix& A = assemble_energy(ea, W.energy, W.eb);
     Eigen::VectorXd& th = W.th;
     th = Eigen::Map<const Eigen::VectorXd>(o.theta.data(), n);
-    if (!solve_system(W.energy_solver, A, W.eb, th, rep, C.sp.velocity_solver))
+    if (!solve_system(W.energy_solver, A, W.eb, th, rep, C.sp.velocity_solver, {GridBlock{0, nx, ny, true}}))
       throw TwoFluidFailure(fmt::format("granular energy: singular system at t = {} s", o.time + dt));
     // the M-matrix with a positive right side has a positive solution; an iterative solve to its
     // relative tolerance can still land a cell of tiny Theta at or below 0 (seen with AMG at the
-    // implicit solids pressure's first steps): then the sparse LU solves it exactly (counted)
+    // implicit solids pressure's first steps, and with pfmg in the first steps from rest at 32k
+    // cells): the solve goes on from there to a 1e4 times tighter tolerance, and where that is
+    // still not positive the sparse LU solves it exactly (counted)
+    if (th.minCoeff() <= 0.0 && C.sp.velocity_solver != LinearSolver::Method::ilu) {
+      LinearSolver& ls = W.energy_solver;
+      const double tol = ls.tolerance;
+      ls.tolerance = 1e-4 * tol;
+      const bool ok = solve_system(ls, A, W.eb, th, rep, C.sp.velocity_solver, {GridBlock{0, nx, ny, true}});
+      ls.tolerance = tol;
+      if (!ok) throw TwoFluidFailure(fmt::format("granular energy: singular system at t = {} s", o.time + dt));
+    }
     if (th.minCoeff() <= 0.0) {
       if (!W.energy_solver.solve_direct(A, W.eb, th)) throw TwoFluidFailure(fmt::format("granular energy: singular system at t = {} s", o.time + dt));
       ++rep.direct_solves;

@@ -136,7 +136,11 @@ void predict_momentum(StepContext& C) {
       for (int i = 1; i < nx; ++i) P.x(j * (nx - 1) + i - 1) = u0[G.ux(i, j)];
     for (int j = 1; j < ny; ++j)
       for (int i = 0; i < nx; ++i) P.x((nx - 1) * ny + (j - 1) * nx + i) = v0[G.vy(i, j)];
-    if (!solve_system(W.momentum_solver[static_cast<std::size_t>(k)], A, P.b, P.x, rep, C.sp.velocity_solver))
+    // pfmg: the solids' u and v faces by multigrid, in turn; the gas' system (inertia and
+    // drag against a tiny viscosity: one or two ILU iterations) by ILU
+    std::vector<GridBlock> blocks;
+    if (!gas_phase) blocks = {GridBlock{0, nx - 1, ny, true}, GridBlock{(nx - 1) * ny, nx, ny - 1, true}};
+    if (!solve_system(W.momentum_solver[static_cast<std::size_t>(k)], A, P.b, P.x, rep, C.sp.velocity_solver, blocks))
       throw TwoFluidFailure(fmt::format("{} momentum: singular system at t = {} s", gas_phase ? "gas" : "solids", o.time + dt));
     P.diag = -A.diagonal();
     momentum_velocities(mp, P.x, P.v);

@@ -5,6 +5,7 @@
 //! context of one step (StepContext) and the stages of TwoFluid2D::advance, one file each, in
 //! the order of the numbered list of twofluid2d.hpp (its table of contents).
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <memory>
@@ -226,9 +227,16 @@ struct StepContext {
   }
 };
 
-// One linear solve of the step, its iterations and fallback counted in the report.
+// One linear solve of the step, its iterations and fallback counted in the report. `blocks`:
+// the system's structured blocks for method pfmg (the multigrid ones where the viscous
+// coupling is strong); none (or an empty block) makes pfmg an ilu solve.
 inline bool solve_system(LinearSolver& ls, const RowMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x, StepReport& rep,
-                         LinearSolver::Method method) {
+                         LinearSolver::Method method, const std::vector<GridBlock>& blocks = {}) {
+  if (method == LinearSolver::Method::pfmg) {
+    const bool usable = !blocks.empty() && std::all_of(blocks.begin(), blocks.end(), [](const GridBlock& k) { return k.nx > 0 && k.ny > 0; });
+    if (usable) ls.blocks.assign(blocks.begin(), blocks.end());
+    else method = LinearSolver::Method::ilu;
+  }
   ls.method = method;
   const bool ok = ls.solve(A, b, x);
   rep.linear_iterations += ls.iterations();

@@ -99,7 +99,8 @@ void solve_swirl(StepContext& C) {
     w(static_cast<Eigen::Index>(c)) = o.ws[c];
     w(static_cast<Eigen::Index>(un + c)) = o.wg[c];
   }
-  if (!solve_system(W.swirl_solver, A, b, w, rep, C.sp.velocity_solver)) throw TwoFluidFailure(fmt::format("swirl: singular system at t = {} s", o.time + dt));
+  // pfmg: the solids' swirl by multigrid, the gas' (inertia and drag against a tiny viscosity) by its diagonal
+  if (!solve_system(W.swirl_solver, A, b, w, rep, C.sp.velocity_solver, {GridBlock{0, nx, ny, true}, GridBlock{n, nx, ny, false}})) throw TwoFluidFailure(fmt::format("swirl: singular system at t = {} s", o.time + dt));
   for (std::size_t c = 0; c < un; ++c) {
     s.ws[c] = w(static_cast<Eigen::Index>(c));
     s.wg[c] = w(static_cast<Eigen::Index>(un + c));

@@ -599,9 +599,10 @@ CfdSetup cfd_setup(const Case& c) {
     if (s.pressure_solver == cfd::PressureSolver::multigrid && !cfd::StructPoisson::available())
       throw c.error("cfd.transient.pressure_solver", "multigrid needs hypre (libhypre-dev) at build time and this build has none; allowed: direct");
     s.pressure_tolerance = c.real("cfd.transient.pressure_tolerance");
-    s.velocity_solver = c.string("cfd.transient.velocity_solver") == "amg" ? cfd::LinearSolver::Method::amg : cfd::LinearSolver::Method::ilu;
-    if (s.velocity_solver == cfd::LinearSolver::Method::amg && !cfd::AmgSolver::available())
-      throw c.error("cfd.transient.velocity_solver", "amg needs hypre (libhypre-dev) at build time and this build has none; allowed: ilu");
+    const std::string vs = c.string("cfd.transient.velocity_solver");
+    s.velocity_solver = vs == "amg" ? cfd::LinearSolver::Method::amg : vs == "pfmg" ? cfd::LinearSolver::Method::pfmg : cfd::LinearSolver::Method::ilu;
+    if (s.velocity_solver != cfd::LinearSolver::Method::ilu && !cfd::AmgSolver::available())
+      throw c.error("cfd.transient.velocity_solver", fmt::format("{} needs hypre (libhypre-dev) at build time and this build has none; allowed: ilu", vs));
   }
   if (mfp_limiter) {
     double L = scene_table(s.scene).length(s);  // the domain's smallest extent

@@ -3,7 +3,7 @@
 // pinned cell like the closed domain's, an iteration count independent of the grid, bad
 // patterns refused; and the two-fluid solver with it keeping the solids volume to round-off
 // and giving the direct solver's flow. The algebraic multigrid of the other systems
-// (BoomerAMG + BiCGSTAB) likewise.
+// (BoomerAMG + BiCGSTAB) likewise, and the structured-block PFMG preconditioner.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -16,6 +16,8 @@
 #include "beads.hpp"
 #include "cfd/solver/amg.hpp"
 #include "cfd/solver/linear.hpp"
+#include "cfd/solver/momentum2d.hpp"
+#include "cfd/solver/struct_mg.hpp"
 #include "cfd/solver/struct_poisson.hpp"
 #include "cfd/solver/twofluid2d.hpp"
 
@@ -256,4 +258,211 @@ TEST(AmgSolver, TwoFluidFlowEqualsTheIluSolversFlow) {
   std::printf("AMG against ILU after %.4g s: swirl %.3g of its largest, alpha %.3g\n", amg.state().time, dw / wmax, da);
   EXPECT_LT(dw, 2e-5 * wmax);  // both to 1e-6 a solve: their difference, carried over 200 steps (measured 2.1e-6)
   EXPECT_LT(da, 1e-5);
+}
+
+// The structured-block multigrid preconditioner of the velocity and energy systems
+// (cfd/solver/struct_mg.hpp, LinearSolver::Method::pfmg) on the transient solver's own
+// in-plane momentum system (cfd::assemble_momentum: the full stress tensor on the staggered
+// grid, axisymmetric and graded, u faces (nx-1) x ny and v faces nx x (ny-1) coupled through
+// the shear and bulk stresses), a dense bed's viscosity 1e3 times the freeboard's, the inertia
+// at a step ~ h: solved to the tolerance, the LU's solution, and BiCGSTAB's iterations flat with
+// the mesh where ILU(0)'s grow.
+namespace {
+RowMatrix staggered(int nx, int ny) {
+  const Grid2D g(Geometry2D::axisymmetric, graded_edges(0.0, 0.036, nx, 2.0), graded_edges(0.0, 0.072, ny, 2.0));
+  MomentumProblem2D p;
+  p.grid = &g;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const double m = (g.yc(j) < 0.03 ? 10.0 : 1e-2) * (1.0 + 0.3 * std::sin(0.9 * i + 0.4 * j));
+      p.mu.push_back(m);
+      p.lambda.push_back(0.5 * m);
+      p.p.push_back(0.0);
+    }
+  p.source_x = p.source_y = [](double, double) { return 0.0; };
+  p.wall_u = p.wall_v = [](double, double) { return 0.0; };
+  const double h = 0.036 / nx, dt = 2e-4 * h / 1e-3, rho_alpha = 1500.0;
+  p.diag_u.assign(static_cast<std::size_t>((nx + 1) * ny), 0.0);
+  p.force_u = p.diag_u;
+  p.diag_v.assign(static_cast<std::size_t>(nx * (ny + 1)), 0.0);
+  p.force_v = p.diag_v;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 1; i < nx; ++i) p.diag_u[static_cast<std::size_t>(j * (nx + 1) + i)] = rho_alpha / dt * g.x_edges()[static_cast<std::size_t>(i)] * g.dx(i) * g.dy(j);
+  for (int j = 1; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) p.diag_v[static_cast<std::size_t>(j * nx + i)] = rho_alpha / dt * g.xc(i) * g.dx(i) * g.dy(j);
+  MomentumSystem s = assemble_momentum(p);
+  s.A.makeCompressed();
+  return s.A;
+}
+}  // namespace
+
+TEST(PfmgBlocks, SolvesTheStaggeredSystemWithIterationsFlatInTheMesh) {
+  if (!StructBlockPreconditioner::available()) GTEST_SKIP() << "no hypre in this build";
+  std::vector<int> mg_its, ilu_its;
+  for (int k : {1, 2, 4}) {
+    const int nx = 16 * k, ny = 32 * k;
+    const RowMatrix A = staggered(nx, ny);
+    const auto n = static_cast<int>(A.rows());
+    Eigen::VectorXd b(n);
+    for (int c = 0; c < n; ++c) b(c) = std::cos(0.37 * c) + 1.0;
+    const Eigen::SparseMatrix<double> Ac = A;
+    Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(Ac);
+    ASSERT_EQ(lu.info(), Eigen::Success);
+    const Eigen::VectorXd x_direct = lu.solve(b);
+    LinearSolver mg;
+    mg.method = LinearSolver::Method::pfmg;
+    mg.blocks = {GridBlock{0, nx - 1, ny, true}, GridBlock{(nx - 1) * ny, nx, ny - 1, true}};
+    mg.tolerance = 1e-10;
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+    ASSERT_TRUE(mg.solve(A, b, x));
+    ASSERT_FALSE(mg.used_fallback());
+    ASSERT_FALSE(mg.used_direct());
+    EXPECT_LE((A * x - b).norm() / b.norm(), 1e-9);
+    EXPECT_LE((x - x_direct).norm() / x_direct.norm(), 1e-7);
+    mg_its.push_back(mg.iterations());
+    LinearSolver ilu;
+    ilu.tolerance = 1e-10;
+    ilu.max_iterations = 2000;
+    Eigen::VectorXd y = Eigen::VectorXd::Zero(n);
+    ASSERT_TRUE(ilu.solve(A, b, y));
+    ASSERT_FALSE(ilu.used_direct());
+    ilu_its.push_back(ilu.iterations());
+  }
+  std::printf("PfmgBlocks: BiCGSTAB + block PFMG %d, %d, %d iterations; + ILU(0) %d, %d, %d at 1k, 4k, 16k unknowns\n", mg_its[0], mg_its[1],
+              mg_its[2], ilu_its[0], ilu_its[1], ilu_its[2]);
+  EXPECT_LE(mg_its.back(), mg_its.front() + 3);
+  EXPECT_GT(ilu_its.back(), 2 * ilu_its.front());
+  EXPECT_LT(mg_its.back(), ilu_its.back() / 3);
+}
+
+// A block with corner entries (the 9-point stencil; hypre's red-black smoother has 5 points
+// only, so it gets weighted Jacobi) next to a 5-point one: the LU's solution.
+TEST(PfmgBlocks, NinePointBlockSolvesToTheTolerance) {
+  if (!StructBlockPreconditioner::available()) GTEST_SKIP() << "no hypre in this build";
+  const int nx = 24, ny = 20, m = nx * ny, n = 2 * m;
+  std::vector<Eigen::Triplet<double>> t;
+  for (int blk = 0; blk < 2; ++blk)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const int c = blk * m + i + nx * j;
+        double diag = 0.1;
+        for (int dj = -1; dj <= 1; ++dj)
+          for (int di = -1; di <= 1; ++di) {
+            if ((di == 0 && dj == 0) || (blk == 0 && di != 0 && dj != 0)) continue;
+            const double w = di != 0 && dj != 0 ? 0.25 : 1.0;
+            diag += w;  // a wall past the edge keeps the weight
+            if (i + di < 0 || i + di >= nx || j + dj < 0 || j + dj >= ny) continue;
+            t.emplace_back(c, c + di + nx * dj, -w);
+          }
+        t.emplace_back(c, c, diag);
+        t.emplace_back(c, (c + m) % n, -0.05);  // the two blocks coupled both ways
+      }
+  RowMatrix A(n, n);
+  A.setFromTriplets(t.begin(), t.end());
+  A.makeCompressed();
+  Eigen::VectorXd b(n);
+  for (int c = 0; c < n; ++c) b(c) = std::sin(0.11 * c) + 0.5;
+  const Eigen::SparseMatrix<double> Ac = A;
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(Ac);
+  const Eigen::VectorXd x_direct = lu.solve(b);
+  LinearSolver mg;
+  mg.method = LinearSolver::Method::pfmg;
+  mg.blocks = {GridBlock{0, nx, ny, true}, GridBlock{m, nx, ny, true}};
+  mg.tolerance = 1e-10;
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+  ASSERT_TRUE(mg.solve(A, b, x));
+  EXPECT_FALSE(mg.used_fallback());
+  EXPECT_LE((x - x_direct).norm() / x_direct.norm(), 1e-8);
+  EXPECT_LE(mg.iterations(), 30);
+  // the second block by its diagonal alone: still the solution, in more iterations
+  LinearSolver jac;
+  jac.method = LinearSolver::Method::pfmg;
+  jac.blocks = {GridBlock{0, nx, ny, true}, GridBlock{m, nx, ny, false}};
+  jac.tolerance = 1e-10;
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(n);
+  ASSERT_TRUE(jac.solve(A, b, y));
+  EXPECT_FALSE(jac.used_fallback());
+  EXPECT_LE((y - x_direct).norm() / x_direct.norm(), 1e-8);
+  std::printf("PfmgBlocks 9-point: %d iterations with both blocks by multigrid, %d with the second by its diagonal\n", mg.iterations(), jac.iterations());
+}
+
+TEST(PfmgBlocks, RefusesWhatIsNotItsLayout) {
+  if (!StructBlockPreconditioner::available()) GTEST_SKIP() << "no hypre in this build";
+  EXPECT_THROW(StructBlockPreconditioner({GridBlock{0, 4, 4, true}, GridBlock{17, 4, 4, true}}), std::invalid_argument);  // a gap
+  EXPECT_THROW(StructBlockPreconditioner({GridBlock{0, 0, 4, true}}), std::invalid_argument);
+  StructBlockPreconditioner p({GridBlock{0, 4, 4, true}});
+  std::vector<Eigen::Triplet<double>> t;
+  for (int c = 0; c < 16; ++c) t.emplace_back(c, c, 4.0);
+  t.emplace_back(0, 2, -1.0);  // two cells to the east: off the 9-point stencil
+  RowMatrix A(16, 16);
+  A.setFromTriplets(t.begin(), t.end());
+  A.makeCompressed();
+  EXPECT_THROW((void)p.setup(A), std::invalid_argument);
+  RowMatrix B(17, 17);  // not its size
+  B.makeCompressed();
+  EXPECT_THROW((void)p.setup(B), std::invalid_argument);
+  // a zero on the diagonal: refused by setup, and LinearSolver's ILU/LU fallback takes over
+  RowMatrix Z(16, 16);
+  std::vector<Eigen::Triplet<double>> tz;
+  for (int c = 0; c < 16; ++c) tz.emplace_back(c, c, c == 5 ? 0.0 : 2.0);
+  tz.emplace_back(5, 6, 1.0);
+  tz.emplace_back(6, 5, 1.0);
+  Z.setFromTriplets(tz.begin(), tz.end());
+  Z.makeCompressed();
+  EXPECT_FALSE(p.setup(Z));
+}
+
+// The closed box of settling beads with the swirl, the solids' momentum and Theta through the
+// block PFMG: the ILU solvers' flow to their tolerance, the solids volume to round-off, no
+// fallback; and a solver restarted from the state mid-run carries on bit for bit (the
+// hierarchies are set up afresh for every matrix, with the direct pressure).
+TEST(PfmgBlocks, TwoFluidFlowEqualsTheIluSolversFlowAndRestartsBitForBit) {
+  if (!StructBlockPreconditioner::available()) GTEST_SKIP() << "no hypre in this build";
+  const Closures cl = test::glass_beads();
+  const Grid2D g(Geometry2D::axisymmetric, graded_edges(0.01, 0.03, 8), graded_edges(0.0, 0.04, 16));
+  TwoFluidSpec sp;
+  sp.grid = &g;
+  sp.closures = &cl;
+  sp.boundary[0].angular_speed = 20.0;
+  std::vector<double> a(static_cast<std::size_t>(g.cells()), 0.0);
+  for (int j = 0; j < g.ny(); ++j)
+    for (int i = 0; i < g.nx(); ++i)
+      if (g.yc(j) < 0.02) a[static_cast<std::size_t>(g.cell(i, j))] = 0.5;
+  TwoFluid2D ilu(sp, TwoFluid2D::at_rest(sp, a, 1e-4));
+  sp.velocity_solver = LinearSolver::Method::pfmg;
+  TwoFluid2D mg(sp, TwoFluid2D::at_rest(sp, a, 1e-4));
+  const double V0 = mg.last().solids_volume;
+  double worst = 0.0;
+  int fallbacks = 0;
+  for (int k = 0; k < 200; ++k) {
+    (void)ilu.step(1.0);
+    const StepReport r = mg.step(1.0);
+    worst = std::max(worst, std::abs(r.solids_volume / V0 - 1));
+    fallbacks += r.direct_solves + r.amg_fallbacks;
+  }
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_EQ(fallbacks, 0);
+  double dw = 0.0, wmax = 0.0, da = 0.0, dt = 0.0, tmax = 0.0;
+  for (std::size_t c = 0; c < a.size(); ++c) {
+    dw = std::max(dw, std::abs(mg.state().ws[c] - ilu.state().ws[c]));
+    wmax = std::max(wmax, std::abs(ilu.state().ws[c]));
+    da = std::max(da, std::abs(mg.state().alpha[c] - ilu.state().alpha[c]));
+    dt = std::max(dt, std::abs(mg.state().theta[c] - ilu.state().theta[c]));
+    tmax = std::max(tmax, ilu.state().theta[c]);
+  }
+  std::printf("PFMG blocks against ILU after %.4g s: swirl %.3g of its largest, alpha %.3g, Theta %.3g of its largest\n", mg.state().time, dw / wmax, da,
+              dt / tmax);
+  EXPECT_LT(dw, 2e-5 * wmax);  // both to 1e-6 a solve, carried over 200 steps (as AMG's)
+  EXPECT_LT(da, 1e-5);
+  EXPECT_LT(dt, 1e-4 * tmax);
+  TwoFluid2D again(sp, mg.state());
+  for (int k = 0; k < 30; ++k) {
+    (void)mg.step(1.0);
+    (void)again.step(1.0);
+  }
+  EXPECT_EQ(again.state().time, mg.state().time);
+  EXPECT_EQ(again.state().alpha, mg.state().alpha);
+  EXPECT_EQ(again.state().ws, mg.state().ws);
+  EXPECT_EQ(again.state().us, mg.state().us);
+  EXPECT_EQ(again.state().theta, mg.state().theta);
 }
