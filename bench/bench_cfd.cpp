@@ -72,12 +72,14 @@ double peak_rss_bytes() {
 
 // times solver steps after kWarmSteps untimed ones (the same count at every size: a 0.1 s
 // spin-up, as before, would take hours at 200k cells); argument 1 picks the pressure solver
-constexpr int kWarmSteps = 50;
+constexpr int kWarmSteps = 50, kUntimedSteps = 2;
 void time_steps(benchmark::State& st, TwoFluidSpec sp, const TwoFluidState& s0, int cells) {
-  const auto set = st.range(1);  // 0 direct + ilu, 1 multigrid + ilu, 2 multigrid + amg; 3, 4: 0, 2 with the implicit solids pressure
-  sp.pressure_solver = set == 1 || set == 2 || set == 4 ? PressureSolver::multigrid : PressureSolver::direct;
-  sp.velocity_solver = set == 2 || set == 4 ? LinearSolver::Method::amg : LinearSolver::Method::ilu;
-  sp.implicit_solids_pressure = set >= 3;
+  // 0 direct + ilu, 1 multigrid + ilu, 2 multigrid + amg; 3, 4: 0, 2 with the implicit solids
+  // pressure; 5, 6: multigrid + pfmg, explicit and implicit
+  const auto set = st.range(1);
+  sp.pressure_solver = set == 1 || set == 2 || set == 4 || set >= 5 ? PressureSolver::multigrid : PressureSolver::direct;
+  sp.velocity_solver = set == 2 || set == 4 ? LinearSolver::Method::amg : set >= 5 ? LinearSolver::Method::pfmg : LinearSolver::Method::ilu;
+  sp.implicit_solids_pressure = set == 3 || set == 4 || set == 6;
   if (sp.pressure_solver == PressureSolver::multigrid && !StructPoisson::available()) {
     st.SkipWithError("this build has no hypre");
     return;
@@ -89,6 +91,10 @@ void time_steps(benchmark::State& st, TwoFluidSpec sp, const TwoFluidState& s0, 
     started = warm.state();
   }
   TwoFluid2D solver(sp, started);
+  // and two untimed steps of the timed solver: its first step analyses the patterns (the
+  // sparsity caches, ILU's symbolic part, the LDLT's ordering) and sets up the hypre objects,
+  // a one-off that at 131k cells costs more than a step (a timed run of one step there counted it)
+  for (int k = 0; k < kUntimedSteps; ++k) (void)solver.step(1e9);
   double iterations = 0.0, pressure = 0.0, alpha = 0.0, fallbacks = 0.0;
   for (auto _ : st) {
     const StepReport r = solver.step(1e9);
@@ -151,7 +157,7 @@ void BM_Couette2DStep(benchmark::State& st) {
 // pressure (PFMG) and ILU(0), 2 the multigrid pressure and BoomerAMG for the rest; 3 and 4 are
 // 0 and 2 with the implicit solids pressure (its steps larger: a step's cost, not a run's;
 // bench/time_to_steady.py times whole runs)
-BENCHMARK(BM_DiscImpellerStep)->ArgsProduct({{16, 32, 64, 128, 256, 316}, {0, 1, 2, 3, 4}})->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Couette2DStep)->ArgsProduct({{45, 90, 180, 360, 720, 894}, {0, 1, 2, 3, 4}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DiscImpellerStep)->ArgsProduct({{16, 32, 64, 128, 256, 316}, {0, 1, 2, 3, 4, 5, 6}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Couette2DStep)->ArgsProduct({{45, 90, 180, 360, 720, 894}, {0, 1, 2, 3, 4, 5, 6}})->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

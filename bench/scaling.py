@@ -3,7 +3,9 @@
 solvers) of bench_cfd's BM_DiscImpellerStep / BM_Couette2DStep in a process of its own (so that
 the peak RSS is that size's), REPS times; prints and writes the medians as CSV. Solvers: 0 the
 direct pressure + ILU(0), 1 the multigrid pressure + ILU(0), 2 the multigrid pressure + BoomerAMG;
-3 and 4 as 0 and 2 with the implicit solids pressure.
+3 and 4 as 0 and 2 with the implicit solids pressure; 5 the multigrid pressure + the block PFMG
+(velocity_solver = pfmg), 6 the same with the implicit solids pressure. Each process times at
+least 2 s of steps after 50 + 2 untimed ones (bench_cfd.cpp).
 OMP_NUM_THREADS=1 (hypre is built with OpenMP; the hand-written solvers are serial).
 Usage: bench/scaling.py BENCH_CFD OUT.csv [REPS] [SOLVERS] [SCENES]
   (e.g. build/release/bench/bench_cfd out.csv 3 0,1,2 DiscImpellerStep,Couette2DStep)"""
@@ -18,13 +20,15 @@ SIZES = {"DiscImpellerStep": [16, 32, 64, 128, 256, 316], "Couette2DStep": [45, 
 
 
 def one(bench, name, size, solver):
-    out = subprocess.run([bench, f"--benchmark_filter=^BM_{name}/{size}/{solver}$", "--benchmark_format=json", "--benchmark_min_time=1"],
+    out = subprocess.run([bench, f"--benchmark_filter=^BM_{name}/{size}/{solver}$", "--benchmark_format=json", "--benchmark_min_time=2"],
                          check=True, capture_output=True, text=True, env=dict(os.environ, OMP_NUM_THREADS="1")).stdout
     b = json.loads(out)["benchmarks"][0]
     return {k: b[k] for k in ("real_time", "us_per_cell_step", "cells", "linear_iterations", "pressure_iterations", "peak_rss_B_per_cell")}
 
 
-LABELS = {0: ("direct", "ilu"), 1: ("multigrid", "ilu"), 2: ("multigrid", "amg"), 3: ("direct", "ilu"), 4: ("multigrid", "amg")}
+LABELS = {0: ("direct", "ilu"), 1: ("multigrid", "ilu"), 2: ("multigrid", "amg"), 3: ("direct", "ilu"), 4: ("multigrid", "amg"), 5: ("multigrid", "pfmg"),
+          6: ("multigrid", "pfmg")}
+IMPLICIT = {3, 4, 6}
 
 
 def main(bench, dest, reps=3, solvers="0,1", scenes=",".join(SIZES)):
@@ -35,7 +39,7 @@ def main(bench, dest, reps=3, solvers="0,1", scenes=",".join(SIZES)):
                 runs = [one(bench, name, size, solver) for _ in range(reps)]
                 med = {k: statistics.median(r[k] for r in runs) for k in runs[0]}
                 row = {"scene": name, "size": size, "pressure_solver": LABELS[solver][0], "velocity_solver": LABELS[solver][1],
-                       "solids_pressure": "implicit" if solver >= 3 else "explicit", "cells": int(med["cells"]),
+                       "solids_pressure": "implicit" if solver in IMPLICIT else "explicit", "cells": int(med["cells"]),
                        "ms_per_step": med["real_time"], "us_per_cell_step": med["us_per_cell_step"],
                        "us_per_cell_step_min": min(r["us_per_cell_step"] for r in runs), "us_per_cell_step_max": max(r["us_per_cell_step"] for r in runs),
                        "linear_iterations": med["linear_iterations"], "pressure_iterations": med["pressure_iterations"],

@@ -8,8 +8,9 @@ Theta) and OUT.png (wall time and steps against cells), and prints the grid conv
 three finest meshes (scripts/gci.py's Celik procedure) for each mode.
 
 Usage: bench/time_to_steady.py HSGSIM WORKDIR OUT.csv [--meshes 16,32,64,128] [--modes explicit,implicit]
-       (modes: explicit, implicit, explicit-amg, implicit-amg: the last two with the multigrid
-       pressure and BoomerAMG for the velocity systems)
+       (modes: explicit, implicit, explicit-amg, implicit-amg, explicit-pfmg, implicit-pfmg: the
+       last four with the multigrid pressure and BoomerAMG or the block PFMG for the velocity
+       systems)
        [--max-wall S] [--case CASE]
 A run whose WORKDIR/<mode>_<nr>x<nz>/ already holds a finished or stopped run is read, not run
 again, so that a long study can be resumed or collected; a run stopped by --max-wall
@@ -32,7 +33,9 @@ STEADY = re.compile(r"(?<!NOT )steady at t = ([0-9.eE+-]+) s after (\d+) steps \
 # the modes: the solids pressure, and the solvers (the defaults: direct pressure, ilu)
 MODES = {"explicit": {"solids_pressure": "explicit"}, "implicit": {"solids_pressure": "implicit"},
          "explicit-amg": {"solids_pressure": "explicit", "pressure_solver": "multigrid", "velocity_solver": "amg"},
-         "implicit-amg": {"solids_pressure": "implicit", "pressure_solver": "multigrid", "velocity_solver": "amg"}}
+         "implicit-amg": {"solids_pressure": "implicit", "pressure_solver": "multigrid", "velocity_solver": "amg"},
+         "explicit-pfmg": {"solids_pressure": "explicit", "pressure_solver": "multigrid", "velocity_solver": "pfmg"},
+         "implicit-pfmg": {"solids_pressure": "implicit", "pressure_solver": "multigrid", "velocity_solver": "pfmg"}}
 STOPPED = re.compile(r"at t = ([0-9.eE+-]+) s \(step (\d+)\)")
 
 
@@ -143,7 +146,8 @@ def main():
         return
     fig, ax = plt.subplots(1, 2, figsize=(10, 4))
     names = {"explicit": "explicit solids pressure", "implicit": "implicit solids pressure",
-             "explicit-amg": "explicit, PFMG + AMG", "implicit-amg": "implicit, PFMG + AMG"}
+             "explicit-amg": "explicit, PFMG + AMG", "implicit-amg": "implicit, PFMG + AMG",
+             "explicit-pfmg": "explicit, PFMG + block PFMG", "implicit-pfmg": "implicit, PFMG + block PFMG"}
     for mode in a.modes.split(","):
         done = [r for r in rows if r["mode"] == mode and r["finished"]]
         est = [r for r in rows if r["mode"] == mode and "estimated_steps" in r]
