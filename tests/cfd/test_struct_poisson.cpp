@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <vector>
 
 #include <Eigen/SparseCholesky>
@@ -221,43 +222,61 @@ TEST(AmgSolver, SolvesTheNonsymmetricSystemsWithIterationsFlatInTheMesh) {
   EXPECT_GT(ilu_its.back(), 2 * ilu_its.front());  // what AMG is for
 }
 
-// The closed box of settling beads with every system through AMG: the ILU solvers' flow to
-// their tolerance, the solids volume to round-off, no fallback.
+namespace {
+// The closed box of settling beads with a rotating inner wall (the swirl system has work to
+// do), run with the default ILU solvers and, beside it, with `method` for the velocity and
+// energy systems: the solids volume's drift and the fallbacks of the latter, and the largest
+// differences between the two (swirl and Theta relative to their largest values).
+struct BesideIlu {
+  Closures cl = test::glass_beads();
+  Grid2D g{Geometry2D::axisymmetric, graded_edges(0.01, 0.03, 8), graded_edges(0.0, 0.04, 16)};
+  TwoFluidSpec sp;
+  std::vector<double> a;
+  std::unique_ptr<TwoFluid2D> ilu, other;
+  double drift = 0.0, dw = 0.0, da = 0.0, dtheta = 0.0;
+  int fallbacks = 0;
+  BesideIlu(LinearSolver::Method method, int steps) : a(static_cast<std::size_t>(g.cells()), 0.0) {
+    sp.grid = &g;
+    sp.closures = &cl;
+    sp.boundary[0].angular_speed = 20.0;
+    for (int j = 0; j < g.ny(); ++j)
+      for (int i = 0; i < g.nx(); ++i)
+        if (g.yc(j) < 0.02) a[static_cast<std::size_t>(g.cell(i, j))] = 0.5;
+    ilu = std::make_unique<TwoFluid2D>(sp, TwoFluid2D::at_rest(sp, a, 1e-4));
+    sp.velocity_solver = method;
+    other = std::make_unique<TwoFluid2D>(sp, TwoFluid2D::at_rest(sp, a, 1e-4));
+    const double V0 = other->last().solids_volume;
+    for (int k = 0; k < steps; ++k) {
+      (void)ilu->step(1.0);
+      const StepReport r = other->step(1.0);
+      drift = std::max(drift, std::abs(r.solids_volume / V0 - 1));
+      fallbacks += r.direct_solves + r.amg_fallbacks;
+    }
+    double wmax = 0.0, tmax = 0.0;
+    const TwoFluidState &x = other->state(), &y = ilu->state();
+    for (std::size_t c = 0; c < a.size(); ++c) {
+      dw = std::max(dw, std::abs(x.ws[c] - y.ws[c]));
+      wmax = std::max(wmax, std::abs(y.ws[c]));
+      da = std::max(da, std::abs(x.alpha[c] - y.alpha[c]));
+      dtheta = std::max(dtheta, std::abs(x.theta[c] - y.theta[c]));
+      tmax = std::max(tmax, y.theta[c]);
+    }
+    dw /= wmax;
+    dtheta /= tmax;
+  }
+};
+}  // namespace
+
+// The closed box with every system through AMG: the ILU solvers' flow to their tolerance, the
+// solids volume to round-off, no fallback.
 TEST(AmgSolver, TwoFluidFlowEqualsTheIluSolversFlow) {
   if (!AmgSolver::available()) GTEST_SKIP() << "no hypre in this build";
-  const Closures cl = test::glass_beads();
-  const Grid2D g(Geometry2D::axisymmetric, graded_edges(0.01, 0.03, 8), graded_edges(0.0, 0.04, 16));
-  TwoFluidSpec sp;
-  sp.grid = &g;
-  sp.closures = &cl;
-  sp.boundary[0].angular_speed = 20.0;  // a rotating inner wall: the swirl system has work to do
-  std::vector<double> a(static_cast<std::size_t>(g.cells()), 0.0);
-  for (int j = 0; j < g.ny(); ++j)
-    for (int i = 0; i < g.nx(); ++i)
-      if (g.yc(j) < 0.02) a[static_cast<std::size_t>(g.cell(i, j))] = 0.5;
-  TwoFluid2D ilu(sp, TwoFluid2D::at_rest(sp, a, 1e-4));
-  sp.velocity_solver = LinearSolver::Method::amg;
-  TwoFluid2D amg(sp, TwoFluid2D::at_rest(sp, a, 1e-4));
-  const double V0 = amg.last().solids_volume;
-  double worst = 0.0;
-  int fallbacks = 0;
-  for (int k = 0; k < 200; ++k) {
-    (void)ilu.step(1.0);
-    const StepReport r = amg.step(1.0);
-    worst = std::max(worst, std::abs(r.solids_volume / V0 - 1));
-    fallbacks += r.direct_solves + r.amg_fallbacks;
-  }
-  EXPECT_LT(worst, 1e-12);
-  EXPECT_EQ(fallbacks, 0);  // every solve by AMG itself
-  double dw = 0.0, wmax = 0.0, da = 0.0;
-  for (std::size_t c = 0; c < a.size(); ++c) {
-    dw = std::max(dw, std::abs(amg.state().ws[c] - ilu.state().ws[c]));
-    wmax = std::max(wmax, std::abs(ilu.state().ws[c]));
-    da = std::max(da, std::abs(amg.state().alpha[c] - ilu.state().alpha[c]));
-  }
-  std::printf("AMG against ILU after %.4g s: swirl %.3g of its largest, alpha %.3g\n", amg.state().time, dw / wmax, da);
-  EXPECT_LT(dw, 2e-5 * wmax);  // both to 1e-6 a solve: their difference, carried over 200 steps (measured 2.1e-6)
-  EXPECT_LT(da, 1e-5);
+  const BesideIlu r(LinearSolver::Method::amg, 200);
+  std::printf("AMG against ILU after %.4g s: swirl %.3g of its largest, alpha %.3g\n", r.other->state().time, r.dw, r.da);
+  EXPECT_LT(r.drift, 1e-12);
+  EXPECT_EQ(r.fallbacks, 0);  // every solve by AMG itself
+  EXPECT_LT(r.dw, 2e-5);      // both to 1e-6 a solve: their difference, carried over 200 steps (measured 2.1e-6)
+  EXPECT_LT(r.da, 1e-5);
 }
 
 // The structured-block multigrid preconditioner of the velocity and energy systems
@@ -418,44 +437,16 @@ TEST(PfmgBlocks, RefusesWhatIsNotItsLayout) {
 // hierarchies are set up afresh for every matrix, with the direct pressure).
 TEST(PfmgBlocks, TwoFluidFlowEqualsTheIluSolversFlowAndRestartsBitForBit) {
   if (!StructBlockPreconditioner::available()) GTEST_SKIP() << "no hypre in this build";
-  const Closures cl = test::glass_beads();
-  const Grid2D g(Geometry2D::axisymmetric, graded_edges(0.01, 0.03, 8), graded_edges(0.0, 0.04, 16));
-  TwoFluidSpec sp;
-  sp.grid = &g;
-  sp.closures = &cl;
-  sp.boundary[0].angular_speed = 20.0;
-  std::vector<double> a(static_cast<std::size_t>(g.cells()), 0.0);
-  for (int j = 0; j < g.ny(); ++j)
-    for (int i = 0; i < g.nx(); ++i)
-      if (g.yc(j) < 0.02) a[static_cast<std::size_t>(g.cell(i, j))] = 0.5;
-  TwoFluid2D ilu(sp, TwoFluid2D::at_rest(sp, a, 1e-4));
-  sp.velocity_solver = LinearSolver::Method::pfmg;
-  TwoFluid2D mg(sp, TwoFluid2D::at_rest(sp, a, 1e-4));
-  const double V0 = mg.last().solids_volume;
-  double worst = 0.0;
-  int fallbacks = 0;
-  for (int k = 0; k < 200; ++k) {
-    (void)ilu.step(1.0);
-    const StepReport r = mg.step(1.0);
-    worst = std::max(worst, std::abs(r.solids_volume / V0 - 1));
-    fallbacks += r.direct_solves + r.amg_fallbacks;
-  }
-  EXPECT_LT(worst, 1e-12);
-  EXPECT_EQ(fallbacks, 0);
-  double dw = 0.0, wmax = 0.0, da = 0.0, dt = 0.0, tmax = 0.0;
-  for (std::size_t c = 0; c < a.size(); ++c) {
-    dw = std::max(dw, std::abs(mg.state().ws[c] - ilu.state().ws[c]));
-    wmax = std::max(wmax, std::abs(ilu.state().ws[c]));
-    da = std::max(da, std::abs(mg.state().alpha[c] - ilu.state().alpha[c]));
-    dt = std::max(dt, std::abs(mg.state().theta[c] - ilu.state().theta[c]));
-    tmax = std::max(tmax, ilu.state().theta[c]);
-  }
-  std::printf("PFMG blocks against ILU after %.4g s: swirl %.3g of its largest, alpha %.3g, Theta %.3g of its largest\n", mg.state().time, dw / wmax, da,
-              dt / tmax);
-  EXPECT_LT(dw, 2e-5 * wmax);  // both to 1e-6 a solve, carried over 200 steps (as AMG's)
-  EXPECT_LT(da, 1e-5);
-  EXPECT_LT(dt, 1e-4 * tmax);
-  TwoFluid2D again(sp, mg.state());
+  const BesideIlu r(LinearSolver::Method::pfmg, 200);
+  std::printf("PFMG blocks against ILU after %.4g s: swirl %.3g of its largest, alpha %.3g, Theta %.3g of its largest\n", r.other->state().time, r.dw,
+              r.da, r.dtheta);
+  EXPECT_LT(r.drift, 1e-12);
+  EXPECT_EQ(r.fallbacks, 0);
+  EXPECT_LT(r.dw, 2e-5);  // both to 1e-6 a solve, carried over 200 steps (as AMG's)
+  EXPECT_LT(r.da, 1e-5);
+  EXPECT_LT(r.dtheta, 1e-4);
+  TwoFluid2D& mg = *r.other;
+  TwoFluid2D again(r.sp, mg.state());
   for (int k = 0; k < 30; ++k) {
     (void)mg.step(1.0);
     (void)again.step(1.0);
