@@ -193,6 +193,7 @@ bool LinearSolver::solve(const RowMatrix& A, const Eigen::VectorXd& b, Eigen::Ve
     if (ok) return true;
     fallback_ = true;
     mg_iterations_ = iterations_;
+    iterations_ = 0;  // (the ILU's own count follows; the multigrid's is added to it)
     x = guess_;
   }
   if (method == Method::amg) {

@@ -78,7 +78,8 @@ class LinearSolver {
   //! The last solve: BiCGSTAB iterations, and whether the sparse LU was used.
   [[nodiscard]] int iterations() const { return iterations_; }
   [[nodiscard]] bool used_direct() const { return direct_; }
-  //! amg: whether the last solve's AMG failed and ILU-BiCGSTAB (or the LU) took over.
+  //! amg, pfmg: whether the last solve's multigrid failed and ILU-BiCGSTAB (or the LU) took
+  //! over (counted in StepReport::amg_fallbacks for either).
   [[nodiscard]] bool used_fallback() const { return fallback_; }
   [[nodiscard]] const Ilu0& preconditioner() const { return ilu_; }
 

@@ -95,15 +95,19 @@ struct Block {
     values.assign(static_cast<std::size_t>(pts) * n, 0.0);
     v.assign(n, 0.0);
   }
-  void make_solver() {
+  // hypre's error flag of the set-up (0: none)
+  HYPRE_Int make_solver() {
     drop_solver();
     HYPRE_StructPFMGCreate(MPI_COMM_SELF, &mg);
     HYPRE_StructPFMGSetMaxIter(mg, 1);
     HYPRE_StructPFMGSetTol(mg, 0.0);
     HYPRE_StructPFMGSetZeroGuess(mg);
-    HYPRE_StructPFMGSetRAPType(mg, 0);    // Galerkin coarse operators (nonsymmetric ones too)
-    // red-black Gauss-Seidel, which hypre has for the 5-point stencil only; weighted Jacobi
-    // for a 9-point one
+    // Galerkin coarse operators asked for; with the red-black smoother hypre's PFMG takes its
+    // non-Galerkin (averaged 5-point) coarse operators instead, the only ones red-black
+    // Gauss-Seidel can sweep (it has the 5-point stencil only). A 9-point block gets weighted
+    // Jacobi and so Galerkin coarse operators. (Measured on the 5-point blocks: the iterations
+    // above, flat with the mesh.)
+    HYPRE_StructPFMGSetRAPType(mg, 0);
     HYPRE_StructPFMGSetRelaxType(mg, points == 5 ? 2 : 1);
     // relax on every level: hypre's default skips some, right for isotropic problems only; with
     // the bed's 1e3 viscosity jump the skipping took 18 / 88 / 50 iterations at 1k / 4k / 16k
@@ -111,7 +115,7 @@ struct Block {
     HYPRE_StructPFMGSetSkipRelax(mg, 0);
     HYPRE_StructPFMGSetNumPreRelax(mg, 1);
     HYPRE_StructPFMGSetNumPostRelax(mg, 1);
-    HYPRE_StructPFMGSetup(mg, A, b, x);
+    return HYPRE_StructPFMGSetup(mg, A, b, x);
   }
 };
 }  // namespace
@@ -122,6 +126,7 @@ struct StructBlockPreconditioner::Impl {
   // the pattern the slots were computed for, and per nonzero its slot in its block's values
   // (-1: a coupling to an earlier block, -2: to a later one)
   std::vector<int> outer, inner, slot;
+  bool analysed = false, ready = false;  // the slots are the pattern's; the last setup() succeeded
 
 };
 
@@ -151,9 +156,11 @@ bool StructBlockPreconditioner::setup(const RowMat& A) {
   const double* val = A.valuePtr();
   const auto nnz = static_cast<std::size_t>(A.nonZeros());
   const bool same = p.inner.size() == nnz && std::equal(p.outer.begin(), p.outer.end(), outer) && std::equal(p.inner.begin(), p.inner.end(), inner);
-  if (!same) {  // the slots of the new pattern, and each block's stencil (5 points where they suffice)
-    p.outer.assign(outer, outer + n_ + 1);
-    p.inner.assign(inner, inner + nnz);
+  p.ready = false;
+  if (!same || p.slot.size() != nnz || !p.analysed) {  // the slots of the new pattern, and each block's stencil (5 points where they suffice)
+    p.analysed = false;  // until the analysis below has succeeded (it throws for an entry off the stencil)
+    p.outer.clear();
+    p.inner.clear();
     p.slot.assign(nnz, -2);
     std::vector<int> nine(p.blocks.size(), 0);
     std::vector<int> kk(nnz, -1);
@@ -192,6 +199,9 @@ bool StructBlockPreconditioner::setup(const RowMat& A) {
         p.slot[static_cast<std::size_t>(q)] = e < 0 ? -3 : rl * std::max(b.points, 1) + e;
       }
     }
+    p.outer.assign(outer, outer + n_ + 1);
+    p.inner.assign(inner, inner + nnz);
+    p.analysed = true;
   }
   // the values
   for (auto& bp : p.blocks) {
@@ -232,15 +242,20 @@ bool StructBlockPreconditioner::setup(const RowMat& A) {
       HYPRE_StructVectorSetBoxValues(bp->x, bp->lo, bp->hi, bp->v.data());
       HYPRE_StructVectorAssemble(bp->b);
       HYPRE_StructVectorAssemble(bp->x);
-      bp->make_solver();
+      if (bp->make_solver() != 0) {  // hypre's set-up reported an error: unusable
+        HYPRE_ClearAllErrors();
+        return false;
+      }
       ++setups_;
     }
   HYPRE_ClearAllErrors();
+  p.ready = true;
   return true;
 }
 
 void StructBlockPreconditioner::apply(const RowMat& A, Eigen::VectorXd& x) {
   Impl& p = *p_;
+  if (!p.ready) throw std::logic_error("StructBlockPreconditioner::apply without a successful setup()");
   const int* outer = A.outerIndexPtr();
   const int* inner = A.innerIndexPtr();
   const double* val = A.valuePtr();

@@ -156,10 +156,13 @@ void solve_energy_stage(StepContext& C) {
     // still not positive the sparse LU solves it exactly (counted)
     if (th.minCoeff() <= 0.0 && C.sp.velocity_solver != LinearSolver::Method::ilu) {
       LinearSolver& ls = W.energy_solver;
-      const double tol = ls.tolerance;
-      ls.tolerance = 1e-4 * tol;
+      struct Restore {  // the tolerance back however the solve ends
+        LinearSolver& ls;
+        double tol;
+        ~Restore() { ls.tolerance = tol; }
+      } restore{ls, ls.tolerance};
+      ls.tolerance = 1e-4 * restore.tol;
       const bool ok = solve_system(ls, A, W.eb, th, rep, C.sp.velocity_solver, {GridBlock{0, nx, ny, true}});
-      ls.tolerance = tol;
       if (!ok) throw TwoFluidFailure(fmt::format("granular energy: singular system at t = {} s", o.time + dt));
     }
     if (th.minCoeff() <= 0.0) {

@@ -417,6 +417,9 @@ TEST(PfmgBlocks, RefusesWhatIsNotItsLayout) {
   A.setFromTriplets(t.begin(), t.end());
   A.makeCompressed();
   EXPECT_THROW((void)p.setup(A), std::invalid_argument);
+  EXPECT_THROW((void)p.setup(A), std::invalid_argument);  // again: a failed analysis is not kept as done
+  Eigen::VectorXd r = Eigen::VectorXd::Ones(16);
+  EXPECT_THROW(p.apply(A, r), std::logic_error);  // no successful setup
   RowMatrix B(17, 17);  // not its size
   B.makeCompressed();
   EXPECT_THROW((void)p.setup(B), std::invalid_argument);
