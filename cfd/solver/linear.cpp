@@ -179,13 +179,7 @@ bool LinearSolver::solve(const RowMatrix& A, const Eigen::VectorXd& b, Eigen::Ve
   if (x.size() != A.rows()) x.setZero(A.rows());
   guess_ = x;
   if (method == Method::pfmg) {
-    const auto same_blocks = [&] {
-      const auto& o = pfmg_->blocks();
-      return o.size() == blocks.size() && std::equal(o.begin(), o.end(), blocks.begin(), [](const GridBlock& a, const GridBlock& c) {
-               return a.offset == c.offset && a.nx == c.nx && a.ny == c.ny && a.multigrid == c.multigrid;
-             });
-    };
-    if (!pfmg_ || !same_blocks()) pfmg_ = std::make_unique<StructBlockPreconditioner>(blocks);
+    if (!pfmg_ || pfmg_->blocks() != blocks) pfmg_ = std::make_unique<StructBlockPreconditioner>(blocks);
     if (pfmg_->size() != A.rows()) throw std::invalid_argument("LinearSolver: the pfmg blocks do not tile the system");
     use_pfmg_ = pfmg_->setup(A);
     const bool ok = use_pfmg_ && bicgstab(A, b, x);

@@ -37,6 +37,7 @@ namespace hsgsim::cfd {
 struct GridBlock {
   int offset = 0, nx = 0, ny = 0;
   bool multigrid = true;  //!< false: the block's diagonal only (one Jacobi step)
+  bool operator==(const GridBlock&) const = default;
 };
 
 class StructBlockPreconditioner {

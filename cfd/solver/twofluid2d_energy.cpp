@@ -147,7 +147,8 @@ void solve_energy_stage(StepContext& C) {
     const RowMatrix& A = assemble_energy(ea, W.energy, W.eb);
     Eigen::VectorXd& th = W.th;
     th = Eigen::Map<const Eigen::VectorXd>(o.theta.data(), n);
-    if (!solve_system(W.energy_solver, A, W.eb, th, rep, C.sp.velocity_solver, {GridBlock{0, nx, ny, true}}))
+    const std::vector<GridBlock> cells{GridBlock{0, nx, ny, true}};  // pfmg: Theta by multigrid
+    if (!solve_system(W.energy_solver, A, W.eb, th, rep, C.sp.velocity_solver, cells))
       throw TwoFluidFailure(fmt::format("granular energy: singular system at t = {} s", o.time + dt));
     // the M-matrix with a positive right side has a positive solution; an iterative solve to its
     // relative tolerance can still land a cell of tiny Theta at or below 0 (seen with AMG at the
@@ -162,7 +163,7 @@ void solve_energy_stage(StepContext& C) {
         ~Restore() { ls.tolerance = tol; }
       } restore{ls, ls.tolerance};
       ls.tolerance = 1e-4 * restore.tol;
-      const bool ok = solve_system(ls, A, W.eb, th, rep, C.sp.velocity_solver, {GridBlock{0, nx, ny, true}});
+      const bool ok = solve_system(ls, A, W.eb, th, rep, C.sp.velocity_solver, cells);
       if (!ok) throw TwoFluidFailure(fmt::format("granular energy: singular system at t = {} s", o.time + dt));
     }
     if (th.minCoeff() <= 0.0) {

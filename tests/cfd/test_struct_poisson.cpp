@@ -183,6 +183,25 @@ RowMatrix convection_diffusion(int nx, int ny, double scale) {
 }
 }  // namespace
 
+namespace {
+// the sparse LU's solution of A x = b, the reference of the iterative solves (empty when the
+// LU fails)
+Eigen::VectorXd lu_solution(const RowMatrix& A, const Eigen::VectorXd& b) {
+  const Eigen::SparseMatrix<double> Ac = A;
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(Ac);
+  if (lu.info() != Eigen::Success) return {};
+  return lu.solve(b);
+}
+// ILU(0)-BiCGSTAB's iterations to 1e-10 from zero (-1 when it failed or the LU took over)
+int ilu_iterations(const RowMatrix& A, const Eigen::VectorXd& b) {
+  LinearSolver ilu;
+  ilu.tolerance = 1e-10;
+  ilu.max_iterations = 2000;
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(A.rows());
+  return ilu.solve(A, b, y) && !ilu.used_direct() ? ilu.iterations() : -1;
+}
+}  // namespace
+
 TEST(AmgSolver, SolvesTheNonsymmetricSystemsWithIterationsFlatInTheMesh) {
   if (!AmgSolver::available()) GTEST_SKIP() << "no hypre in this build";
   std::vector<int> amg_its, ilu_its;
@@ -191,10 +210,8 @@ TEST(AmgSolver, SolvesTheNonsymmetricSystemsWithIterationsFlatInTheMesh) {
     const RowMatrix A = convection_diffusion(nx, ny, 1.0);
     Eigen::VectorXd b(n);
     for (int c = 0; c < n; ++c) b(c) = std::cos(0.37 * c) + 1.0;
-    const Eigen::SparseMatrix<double> Ac = A;
-    Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(Ac);
-    ASSERT_EQ(lu.info(), Eigen::Success);
-    const Eigen::VectorXd x_direct = lu.solve(b);
+    const Eigen::VectorXd x_direct = lu_solution(A, b);
+    ASSERT_EQ(x_direct.size(), n);  // the LU succeeded
     AmgSolver amg(n);
     amg.tolerance = 1e-10;
     Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
@@ -202,13 +219,9 @@ TEST(AmgSolver, SolvesTheNonsymmetricSystemsWithIterationsFlatInTheMesh) {
     EXPECT_LE((A * x - b).norm() / b.norm(), 1e-9);
     EXPECT_LE((x - x_direct).norm() / x_direct.norm(), 1e-7);
     amg_its.push_back(amg.iterations());
-    LinearSolver ilu;
-    ilu.tolerance = 1e-10;
-    ilu.max_iterations = 2000;
-    Eigen::VectorXd y = Eigen::VectorXd::Zero(n);
-    ASSERT_TRUE(ilu.solve(A, b, y));
-    ASSERT_FALSE(ilu.used_direct());  // ILU-BiCGSTAB's own count, not the LU's
-    ilu_its.push_back(ilu.iterations());
+    const int its = ilu_iterations(A, b);
+    ASSERT_GE(its, 0);  // ILU-BiCGSTAB's own count, not the LU's
+    ilu_its.push_back(its);
     // the next step's system (values changed by 1 %): solved with the kept hierarchy
     const RowMatrix A2 = convection_diffusion(nx, ny, 1.01);
     Eigen::VectorXd x2 = x;
@@ -324,10 +337,8 @@ TEST(PfmgBlocks, SolvesTheStaggeredSystemWithIterationsFlatInTheMesh) {
     const auto n = static_cast<int>(A.rows());
     Eigen::VectorXd b(n);
     for (int c = 0; c < n; ++c) b(c) = std::cos(0.37 * c) + 1.0;
-    const Eigen::SparseMatrix<double> Ac = A;
-    Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(Ac);
-    ASSERT_EQ(lu.info(), Eigen::Success);
-    const Eigen::VectorXd x_direct = lu.solve(b);
+    const Eigen::VectorXd x_direct = lu_solution(A, b);
+    ASSERT_EQ(x_direct.size(), n);  // the LU succeeded
     LinearSolver mg;
     mg.method = LinearSolver::Method::pfmg;
     mg.blocks = {GridBlock{0, nx - 1, ny, true}, GridBlock{(nx - 1) * ny, nx, ny - 1, true}};
@@ -339,13 +350,9 @@ TEST(PfmgBlocks, SolvesTheStaggeredSystemWithIterationsFlatInTheMesh) {
     EXPECT_LE((A * x - b).norm() / b.norm(), 1e-9);
     EXPECT_LE((x - x_direct).norm() / x_direct.norm(), 1e-7);
     mg_its.push_back(mg.iterations());
-    LinearSolver ilu;
-    ilu.tolerance = 1e-10;
-    ilu.max_iterations = 2000;
-    Eigen::VectorXd y = Eigen::VectorXd::Zero(n);
-    ASSERT_TRUE(ilu.solve(A, b, y));
-    ASSERT_FALSE(ilu.used_direct());
-    ilu_its.push_back(ilu.iterations());
+    const int its = ilu_iterations(A, b);
+    ASSERT_GE(its, 0);  // ILU-BiCGSTAB's own count, not the LU's
+    ilu_its.push_back(its);
   }
   std::printf("PfmgBlocks: BiCGSTAB + block PFMG %d, %d, %d iterations; + ILU(0) %d, %d, %d at 1k, 4k, 16k unknowns\n", mg_its[0], mg_its[1],
               mg_its[2], ilu_its[0], ilu_its[1], ilu_its[2]);
@@ -381,9 +388,8 @@ TEST(PfmgBlocks, NinePointBlockSolvesToTheTolerance) {
   A.makeCompressed();
   Eigen::VectorXd b(n);
   for (int c = 0; c < n; ++c) b(c) = std::sin(0.11 * c) + 0.5;
-  const Eigen::SparseMatrix<double> Ac = A;
-  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(Ac);
-  const Eigen::VectorXd x_direct = lu.solve(b);
+  const Eigen::VectorXd x_direct = lu_solution(A, b);
+  ASSERT_EQ(x_direct.size(), n);
   LinearSolver mg;
   mg.method = LinearSolver::Method::pfmg;
   mg.blocks = {GridBlock{0, nx, ny, true}, GridBlock{m, nx, ny, true}};
