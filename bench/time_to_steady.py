@@ -2,7 +2,7 @@
 """The whole-run cost of the transient solver (issue 13): the 800 rpm disc impeller
 (cases/disc_impeller_800rpm.toml) from rest to its steady state at 16 x 48 .. 128 x 384 cells,
 with the solids pressure explicit and implicit, each run `hsgsim cfd` in a process of its own,
-one after another (OMP_NUM_THREADS=1). Writes OUT.csv (cells, steps, the steady time, wall
+one after another (OMP_NUM_THREADS=1, or --threads: a step's threads). Writes OUT.csv (cells, steps, the steady time, wall
 time, us/cell/step, what limited the steps, the steady window's torque, bed height and mean
 Theta) and OUT.png (wall time and steps against cells), and prints the grid convergence of the
 three finest meshes (scripts/gci.py's Celik procedure) for each mode.
@@ -11,7 +11,7 @@ Usage: bench/time_to_steady.py HSGSIM WORKDIR OUT.csv [--meshes 16,32,64,128] [-
        (modes: explicit, implicit, explicit-amg, implicit-amg, explicit-pfmg, implicit-pfmg: the
        last four with the multigrid pressure and BoomerAMG or the block PFMG for the velocity
        systems)
-       [--max-wall S] [--case CASE]
+       [--max-wall S] [--case CASE] [--threads 1|2]
 A run whose WORKDIR/<mode>_<nr>x<nz>/ already holds a finished or stopped run is read, not run
 again, so that a long study can be resumed or collected; a run stopped by --max-wall
 (exit code 130) is reported with its step rate and the steps it would need (the steady time
@@ -43,7 +43,7 @@ def run_dir(work, mode, nr):
     return os.path.join(work, f"{mode}_{nr}x{3 * nr}")
 
 
-def run(hsgsim, case, work, mode, nr, max_wall):
+def run(hsgsim, case, work, mode, nr, max_wall, threads):
     d = run_dir(work, mode, nr)
     log = d + ".log"
     if os.path.exists(log) and (STEADY.search(open(log).read()) or STOPPED.search(open(log).read())):
@@ -54,7 +54,7 @@ def run(hsgsim, case, work, mode, nr, max_wall):
     args += ["cfd", case, "--out", d] + (["--max-wall", str(max_wall)] if max_wall else [])
     start = time.monotonic()
     with open(log, "w") as f:
-        subprocess.run(args, stdout=f, stderr=subprocess.STDOUT, env=dict(os.environ, OMP_NUM_THREADS="1", HSGSIM_PLOTS="off"))
+        subprocess.run(args, stdout=f, stderr=subprocess.STDOUT, env=dict(os.environ, OMP_NUM_THREADS=str(threads), HSGSIM_PLOTS="off"))
     with open(d + ".wall", "w") as f:
         f.write(f"{time.monotonic() - start:.3f}\n")
     return d, log
@@ -106,12 +106,13 @@ def main():
     ap.add_argument("--max-wall", type=float, default=0)
     ap.add_argument("--case", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "cases", "disc_impeller_800rpm.toml"))
     ap.add_argument("--window", type=float, default=0.3)
+    ap.add_argument("--threads", type=int, default=1)
     a = ap.parse_args()
     os.makedirs(a.work, exist_ok=True)
     rows = []
     for mode in a.modes.split(","):
         for nr in (int(x) for x in a.meshes.split(",")):
-            d, log = run(a.hsgsim, a.case, a.work, mode, nr, a.max_wall)
+            d, log = run(a.hsgsim, a.case, a.work, mode, nr, a.max_wall, a.threads)
             r = {"mode": mode, "mesh": f"{nr}x{3 * nr}", **read(d, log, a.window, 3 * nr * nr)}
             rows.append(r)
             print(", ".join(f"{k} {v:.5g}" if isinstance(v, float) else f"{k} {v}" for k, v in r.items()), flush=True)

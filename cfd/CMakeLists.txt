@@ -17,7 +17,22 @@ add_library(hsgsim_cfd
   solver/twofluid2d_pressure.cpp solver/twofluid2d_energy.cpp solver/twofluid2d_checks.cpp solver/struct_poisson.cpp solver/amg.cpp solver/struct_mg.cpp
   scenes/couette.cpp scenes/inclined_plane.cpp scenes/uniform.cpp scenes/transient.cpp scenes/disc_impeller.cpp)
 target_include_directories(hsgsim_cfd PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hsgsim_cfd PUBLIC Eigen3::Eigen fmt::fmt PRIVATE hsgsim_warnings)
+# METIS (libmetis-dev): the nested-dissection ordering of the sparse LDLT of the pressure
+# correction (cfd/solver/twofluid2d_stages.hpp), and the compartments' graph partitions
+find_path(METIS_INCLUDE_DIR metis.h REQUIRED)
+find_library(METIS_LIBRARY metis REQUIRED)
+if(NOT TARGET hsgsim::metis)
+  add_library(hsgsim::metis UNKNOWN IMPORTED GLOBAL)
+  set_target_properties(hsgsim::metis PROPERTIES IMPORTED_LOCATION ${METIS_LIBRARY} INTERFACE_INCLUDE_DIRECTORIES ${METIS_INCLUDE_DIR})
+endif()
+target_link_libraries(hsgsim_cfd PUBLIC Eigen3::Eigen fmt::fmt PRIVATE hsgsim_warnings hsgsim::metis)
+# OpenMP (GCC's libgomp): a time step's two threads (TwoFluidSpec::threads); without it, one
+find_package(OpenMP COMPONENTS CXX)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(hsgsim_cfd PRIVATE OpenMP::OpenMP_CXX)
+else()
+  message(STATUS "hsgsim: no OpenMP: a two-fluid step runs on one thread")
+endif()
 
 # hypre (Debian's libhypre-dev, built with Open MPI): the structured multigrid of the pressure
 # correction (cfd/solver/struct_poisson.hpp). Without it the direct solver is the only one.

@@ -1,11 +1,5 @@
 # compartments/ — flow snapshot -> Network: cell graph, partition methods (one file each),
 # exchange flows and their reconciliation. Depends on cfd (FlowField, the beta0 formula).
-find_path(METIS_INCLUDE_DIR metis.h REQUIRED)
-find_library(METIS_LIBRARY metis REQUIRED)
-if(NOT TARGET hsgsim::metis)
-  add_library(hsgsim::metis UNKNOWN IMPORTED)
-  set_target_properties(hsgsim::metis PROPERTIES IMPORTED_LOCATION ${METIS_LIBRARY} INTERFACE_INCLUDE_DIRECTORIES ${METIS_INCLUDE_DIR})
-endif()
 
 add_library(hsgsim_compartments network.cpp graph.cpp fields.cpp flows.cpp build.cpp
   methods/method.cpp methods/threshold.cpp methods/metis.cpp methods/auto.cpp)

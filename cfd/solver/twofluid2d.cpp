@@ -4,9 +4,13 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <exception>
 #include <stdexcept>
 
 #include <fmt/format.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "cfd/solver/amg.hpp"
 #include "cfd/solver/struct_poisson.hpp"
@@ -37,6 +41,7 @@ void TwoFluidSpec::validate() const {
   range("alpha_floor", alpha_floor, 0.0, 1e-2);
   range("packing_band", packing_band, 0.0, 0.1);
   range("pressure_tolerance", pressure_tolerance, 0.0, 1e-3);
+  if (threads < 0) throw std::invalid_argument(fmt::format("two-fluid solver: threads = {}; allowed: 0 (OpenMP's default) or more", threads));
   if (velocity_solver == LinearSolver::Method::amg && !AmgSolver::available())
     throw std::invalid_argument("two-fluid solver: the algebraic multigrid needs hypre (libhypre-dev) at build time; this build has none; allowed: ilu");
   if (velocity_solver == LinearSolver::Method::pfmg && !StructBlockPreconditioner::available())
@@ -226,14 +231,72 @@ double TwoFluid2D::choose_step(double t_stop, std::string& limit, int& cell) con
   return dt;
 }
 
-// One step: the stages of twofluid2d.hpp's numbered list, one file each (twofluid2d_stages.hpp).
+namespace {
+// Runs first() and second() on two threads when `two`, first() on the calling thread (it may call
+// hypre, whose MPI is initialised FUNNELED); in turn otherwise (and where OpenMP gives one
+// thread). An exception of either is rethrown after both, first()'s before second()'s: the
+// one that running them in turn would have thrown.
+template <class First, class Second> void side_by_side(bool two, First&& first, Second&& second) {
+  std::exception_ptr e1, e2;
+  auto run = [](auto& f, std::exception_ptr& e) {
+    try {
+      f();
+    } catch (...) {
+      e = std::current_exception();
+    }
+  };
+  bool second_ran = false;
+#ifdef _OPENMP
+  if (two) {
+#pragma omp parallel num_threads(2)
+    {
+      if (omp_get_thread_num() == 0) run(first, e1);
+      else {
+        run(second, e2);
+        second_ran = true;
+      }
+    }
+  } else {
+    run(first, e1);
+  }
+#else
+  (void)two;
+  run(first, e1);
+#endif
+  if (!second_ran) run(second, e2);
+  if (e1) std::rethrow_exception(e1);
+  if (e2) std::rethrow_exception(e2);
+}
+}  // namespace
+
+int TwoFluid2D::threads() const {
+#ifdef _OPENMP
+  return std::min(spec_.threads > 0 ? spec_.threads : omp_get_max_threads(), 2);
+#else
+  return 1;
+#endif
+}
+
+// One step: the stages of twofluid2d.hpp's numbered list, one file each (twofluid2d_stages.hpp);
+// stage 4's assembly beside stage 3, and its two phases' solves beside each other, on two
+// threads where there are two (TwoFluidSpec::threads).
 void TwoFluid2D::advance(double dt, TwoFluidState& nx_state, StepReport& rep) const {
   nx_state = s_;
   detail::StepContext C(spec_, s_, nx_state, *cache_, rep, dt);
-  detail::update_alpha(C);        // 1.
-  detail::evaluate_closures(C);   // 2.
-  detail::solve_swirl(C);         // 3.
-  detail::predict_momentum(C);    // 4.
+  const bool two = threads() > 1;
+  detail::update_alpha(C);       // 1.
+  detail::evaluate_closures(C);  // 2.
+  detail::prepare_momentum(C);   // 3. and 4.'s assembly
+  side_by_side(two, [&] { detail::solve_swirl(C); }, [&] {
+    detail::assemble_momentum_phase(C, 0);
+    detail::assemble_momentum_phase(C, 1);
+  });
+  StepReport gas;  // 4.'s solves: the gas' counted apart, then summed
+  side_by_side(two && spec_.velocity_solver != LinearSolver::Method::amg, [&] { detail::solve_momentum_phase(C, 0, rep); },
+               [&] { detail::solve_momentum_phase(C, 1, gas); });
+  rep.linear_iterations += gas.linear_iterations;
+  rep.direct_solves += gas.direct_solves;
+  rep.amg_fallbacks += gas.amg_fallbacks;
   detail::correct_pressure(C);    // 5.
   detail::solve_energy_stage(C);  // 6.
   detail::check_and_report(C);    // 7.

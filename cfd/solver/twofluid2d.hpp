@@ -139,6 +139,12 @@ struct TwoFluidSpec {
   //! backward Euler in the wall's share of T (which falls as 1 - s), s in [0, 0.999]
   //! (where it stops at a bound the measured torque is out of reach: StepReport::slip_saturated)
   double slip_response = 0.05;  //!< [s]
+  //! Threads of a step: 0 as many as OpenMP allows (OMP_NUM_THREADS; the cores), 1 one. A step
+  //! has work for two: the swirl's solve beside the in-plane momentum's assembly, and the solids'
+  //! momentum solve beside the gas' (not with velocity_solver = amg, whose hypre calls stay on
+  //! the calling thread). Each thread writes its own arrays and the work is the same as in turn,
+  //! so the answers do not depend on the threads, bit for bit (tested).
+  int threads = 0;
 
   //! Throws std::invalid_argument naming the quantity, its value and the allowed range.
   void validate() const;
@@ -205,6 +211,8 @@ class TwoFluid2D {
   [[nodiscard]] const TwoFluidSpec& spec() const { return spec_; }
   //! The report of the current state (torques of the last step).
   [[nodiscard]] const StepReport& last() const { return last_; }
+  //! The threads a step runs on: 1 or 2 (TwoFluidSpec::threads; 1 in a build without OpenMP).
+  [[nodiscard]] int threads() const;
 
   //! Face values (x-faces then y-faces, as TwoFluidState::flux_s) in the face order of
   //! Grid2D::flow_field() (the axis faces left out).

@@ -11,6 +11,9 @@
 #include <memory>
 #include <vector>
 
+#include <iostream>  // (Eigen's MetisSupport writes to std::cerr without including it)
+
+#include <Eigen/MetisSupport>
 #include <Eigen/SparseCholesky>
 
 #include "cfd/solver/energy2d.hpp"
@@ -75,10 +78,12 @@ inline void add_link(SparsityCache& sink, int P, int N, double c) {
 // pressure_solver: the sparse LDLT (its ordering and symbolic factorisation once a pattern) or
 // hypre's PFMG-CG (StructPoisson, its hierarchy kept across steps), whose solve that misses its
 // tolerance is redone by the LDLT and counted in the report's direct_solves
-// (twofluid2d_pressure.cpp).
+// (twofluid2d_pressure.cpp). The LDLT orders the unknowns by METIS' nested dissection: on a
+// 5-point graph of n x 2n cells its factorisation took 0.93x / 0.70x / 0.62x the time of Eigen's
+// default (AMD) at 2k / 8k / 32k cells; the disc impeller's step 0.99x / 0.94x / 0.95x (2026-12-23).
 struct CellSystem {
   Eigen::SparseMatrix<double> matrix;  // column-major, the same arrays as the pattern's (symmetric)
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::MetisOrdering<int>> ldlt;
   bool analysed = false;  // the LDLT's symbolic part exists (a multigrid run may never need it)
   std::unique_ptr<StructPoisson> mg;  // made at its first use
   // Solves pattern.matrix() x = b; x the initial guess (multigrid). Returns the multigrid's
@@ -103,7 +108,7 @@ struct TwoFluidCache {
   // work arrays
   TwoFluidState next;  // the state being computed (swapped with the current one)
   std::vector<LocalState> L;
-  std::vector<double> K, mus, lam, ps, pprime, mug, zeros, cen_s, cen_g, at, Ds, Dg, coef, prod, divu;
+  std::vector<double> K, mus, lam, ps, pprime, mug, zeros, at, Ds, Dg, coef, prod, divu;
   std::vector<double> muk, qmu;  // energy stage: c = rho_s d Theta^(3/2) M per cell, the net mu_kappa heat inflow per cell
   std::array<std::vector<double>, 4> wmu_s, wmu_g, wfrac_s;  // per wall face: swirl wall viscosities; solids mu_w / mu
   // mu(I) rheologies: the cells' swirl shear squared, (r d omega/dr)^2 and (dw/dz)^2 (the
@@ -249,7 +254,15 @@ inline bool solve_system(LinearSolver& ls, const RowMatrix& A, const Eigen::Vect
 void update_alpha(StepContext& C);         // 1. twofluid2d_alpha.cpp
 void evaluate_closures(StepContext& C);    // 2. twofluid2d_closures.cpp (and the wall viscosities per face)
 void solve_swirl(StepContext& C);          // 3. twofluid2d_swirl.cpp (and the torques, the torque-fitted slip)
-void predict_momentum(StepContext& C);     // 4. twofluid2d_momentum.cpp
+// 4. twofluid2d_momentum.cpp, in parts: prepare_momentum, then assemble_momentum_phase for
+// the solids (0) and the gas (1), which may run beside solve_swirl (they read none of its
+// results), then solve_momentum_phase for each (the centrifugal force of the new swirl added),
+// which may run beside each other; each phase writes only its own TwoFluidCache::ph, momentum
+// and momentum_solver, and solve_momentum_phase counts its solve in `rep` (a report of its own
+// when side by side, summed after)
+void prepare_momentum(StepContext& C);
+void assemble_momentum_phase(StepContext& C, int k);
+void solve_momentum_phase(StepContext& C, int k, StepReport& rep);
 void correct_pressure(StepContext& C);     // 5. twofluid2d_pressure.cpp
 void solve_energy_stage(StepContext& C);   // 6. twofluid2d_energy.cpp (strain rates, then Theta)
 void check_and_report(StepContext& C);     // 7. twofluid2d_checks.cpp

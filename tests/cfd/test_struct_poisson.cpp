@@ -3,11 +3,13 @@
 // pinned cell like the closed domain's, an iteration count independent of the grid, bad
 // patterns refused; and the two-fluid solver with it keeping the solids volume to round-off
 // and giving the direct solver's flow. The algebraic multigrid of the other systems
-// (BoomerAMG + BiCGSTAB) likewise, and the structured-block PFMG preconditioner.
+// (BoomerAMG + BiCGSTAB) likewise, and the structured-block PFMG preconditioner; a step's two
+// threads give the answers of one.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <numbers>
 #include <vector>
 
 #include <Eigen/SparseCholesky>
@@ -15,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include "beads.hpp"
+#include "cfd/scenes/disc_impeller.hpp"
 #include "cfd/solver/amg.hpp"
 #include "cfd/solver/linear.hpp"
 #include "cfd/solver/momentum2d.hpp"
@@ -466,3 +469,60 @@ TEST(PfmgBlocks, TwoFluidFlowEqualsTheIluSolversFlowAndRestartsBitForBit) {
   EXPECT_EQ(again.state().us, mg.state().us);
   EXPECT_EQ(again.state().theta, mg.state().theta);
 }
+
+// A step's two threads (TwoFluidSpec::threads = 2: the swirl's solve beside the in-plane
+// momentum's assembly, the solids' momentum solve beside the gas') do the work of one thread
+// in another order only: with each velocity solver (hypre's on the calling thread), the disc
+// impeller's steps, reports and state bit for bit those of one thread.
+class TwoThreads : public ::testing::TestWithParam<LinearSolver::Method> {};
+TEST_P(TwoThreads, GiveTheAnswersOfOneBitForBit) {
+  if (GetParam() != LinearSolver::Method::ilu && !StructBlockPreconditioner::available()) GTEST_SKIP() << "no hypre in this build";
+  Material m;
+  ModelChoice c;
+  c.temperature = "transport";
+  c.friction_params.shear_floor = 1.0;
+  const Closures cl(m, c);
+  DiscImpellerSpec d;
+  d.angular_speed = 800.0 * 2.0 * std::numbers::pi / 60.0;
+  d.bed_height = 0.015;
+  d.vessel_height = 0.05;
+  d.cells_r = 10;
+  d.cells_z = 20;
+  d.plate.kind = WallKind::johnson_jackson;
+  d.wall.kind = WallKind::johnson_jackson;
+  DiscImpellerSetup s = make_disc_impeller(d, cl, Gas{});
+  s.flow.velocity_solver = GetParam();
+  s.flow.pressure_solver = GetParam() == LinearSolver::Method::ilu ? PressureSolver::direct : PressureSolver::multigrid;
+  s.flow.threads = 1;
+  TwoFluid2D one(s.flow, s.initial);
+  s.flow.threads = 2;
+  TwoFluid2D two(s.flow, s.initial);
+  if (two.threads() == 1) GTEST_SKIP() << "a build without OpenMP: one thread";
+  EXPECT_EQ(one.threads(), 1);
+  long iterations = 0;
+  for (int k = 0; k < 80; ++k) {
+    const StepReport a = one.step(1.0), b = two.step(1.0);
+    ASSERT_EQ(a.dt, b.dt) << "step " << k;
+    EXPECT_EQ(a.linear_iterations, b.linear_iterations);
+    EXPECT_EQ(a.pressure_iterations, b.pressure_iterations);
+    EXPECT_EQ(a.direct_solves + a.amg_fallbacks, b.direct_solves + b.amg_fallbacks);
+    EXPECT_EQ(a.torque, b.torque);
+    iterations += b.linear_iterations;
+  }
+  EXPECT_GT(iterations, 80);  // the velocity systems were solved iteratively (not a trivial flow)
+  const TwoFluidState &x = one.state(), &y = two.state();
+  EXPECT_GT(*std::max_element(y.ws.begin(), y.ws.end()), 0.1);  // the bed turns (m/s)
+  EXPECT_EQ(x.alpha, y.alpha);
+  EXPECT_EQ(x.theta, y.theta);
+  EXPECT_EQ(x.ws, y.ws);
+  EXPECT_EQ(x.wg, y.wg);
+  EXPECT_EQ(x.us, y.us);
+  EXPECT_EQ(x.vs, y.vs);
+  EXPECT_EQ(x.ug, y.ug);
+  EXPECT_EQ(x.vg, y.vg);
+  EXPECT_EQ(x.p, y.p);
+}
+INSTANTIATE_TEST_SUITE_P(VelocitySolver, TwoThreads, ::testing::Values(LinearSolver::Method::ilu, LinearSolver::Method::pfmg, LinearSolver::Method::amg),
+                         [](const auto& i) {
+                           return i.param == LinearSolver::Method::ilu ? "ilu" : i.param == LinearSolver::Method::pfmg ? "pfmg" : "amg";
+                         });
