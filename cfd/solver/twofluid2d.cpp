@@ -1,6 +1,7 @@
 #include "cfd/solver/twofluid2d.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -286,11 +287,16 @@ void TwoFluid2D::advance(double dt, TwoFluidState& nx_state, StepReport& rep) co
   const bool two = threads() > 1;
   detail::update_alpha(C);       // 1.
   detail::evaluate_closures(C);  // 2.
-  detail::prepare_momentum(C);   // 3. and 4.'s assembly
-  side_by_side(two, [&] { detail::solve_swirl(C); }, [&] {
-    detail::assemble_momentum_phase(C, 0);
-    detail::assemble_momentum_phase(C, 1);
-  });
+  detail::prepare_momentum(C);   // 3. and 4.'s assembly: the second thread assembles the phases'
+  // systems in turn, the first, done with the swirl, the one not yet begun (if any)
+  std::atomic<int> next_phase{0};
+  auto assemble = [&] {
+    for (int k = next_phase++; k < 2; k = next_phase++) detail::assemble_momentum_phase(C, k);
+  };
+  side_by_side(two, [&] {
+    detail::solve_swirl(C);
+    assemble();
+  }, assemble);
   StepReport gas;  // 4.'s solves: the gas' counted apart, then summed
   side_by_side(two && spec_.velocity_solver != LinearSolver::Method::amg, [&] { detail::solve_momentum_phase(C, 0, rep); },
                [&] { detail::solve_momentum_phase(C, 1, gas); });
