@@ -31,7 +31,8 @@ import gci  # noqa: E402
 
 STEADY = re.compile(r"(?<!NOT )steady at t = ([0-9.eE+-]+) s after (\d+) steps \(([0-9.]+) s wall, ([0-9.]+) us/cell/step\)")
 # the modes: the solids pressure, and the solvers (the defaults: direct pressure, ilu)
-MODES = {"explicit": {"solids_pressure": "explicit"}, "implicit": {"solids_pressure": "implicit"},
+MODES = {"explicit": {"solids_pressure": "explicit", "pressure_solver": "direct", "velocity_solver": "ilu"},
+         "implicit": {"solids_pressure": "implicit", "pressure_solver": "direct", "velocity_solver": "ilu"},
          "explicit-amg": {"solids_pressure": "explicit", "pressure_solver": "multigrid", "velocity_solver": "amg"},
          "implicit-amg": {"solids_pressure": "implicit", "pressure_solver": "multigrid", "velocity_solver": "amg"},
          "explicit-pfmg": {"solids_pressure": "explicit", "pressure_solver": "multigrid", "velocity_solver": "pfmg"},

@@ -167,7 +167,7 @@ void StructPoisson::make() {
   HYPRE_StructPFMGSetMaxIter(mg, 1);
   HYPRE_StructPFMGSetTol(mg, 0.0);
   HYPRE_StructPFMGSetZeroGuess(mg);
-  HYPRE_StructPFMGSetRAPType(mg, 0);   // Galerkin coarse operators
+  HYPRE_StructPFMGSetRAPType(mg, 0);   // asked for Galerkin, but with the red-black smoother hypre takes its non-Galerkin (averaged 5-point) coarse operators
   HYPRE_StructPFMGSetRelaxType(mg, 2); // symmetric red-black Gauss-Seidel: a symmetric preconditioner for CG
   HYPRE_StructPFMGSetNumPreRelax(mg, 1);
   HYPRE_StructPFMGSetNumPostRelax(mg, 1);

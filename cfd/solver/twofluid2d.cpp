@@ -236,7 +236,7 @@ namespace {
 // Runs first() and second() on two threads when `two`, first() on the calling thread (it may call
 // hypre, whose MPI is initialised FUNNELED); in turn otherwise (and where OpenMP gives one
 // thread). An exception of either is rethrown after both, first()'s before second()'s: the
-// one that running them in turn would have thrown.
+// one that running them in turn would have thrown (in turn, second() is not run after first() threw).
 template <class First, class Second> void side_by_side(bool two, First&& first, Second&& second) {
   std::exception_ptr e1, e2;
   auto run = [](auto& f, std::exception_ptr& e) {
@@ -264,7 +264,7 @@ template <class First, class Second> void side_by_side(bool two, First&& first, 
   (void)two;
   run(first, e1);
 #endif
-  if (!second_ran) run(second, e2);
+  if (!second_ran && !e1) run(second, e2);  // in turn: not after a failure of first()
   if (e1) std::rethrow_exception(e1);
   if (e2) std::rethrow_exception(e2);
 }
@@ -272,7 +272,7 @@ template <class First, class Second> void side_by_side(bool two, First&& first, 
 
 int TwoFluid2D::threads() const {
 #ifdef _OPENMP
-  return std::min(spec_.threads > 0 ? spec_.threads : omp_get_max_threads(), 2);
+  return std::min({spec_.threads > 0 ? spec_.threads : omp_get_max_threads(), omp_get_thread_limit(), 2});
 #else
   return 1;
 #endif

@@ -44,7 +44,13 @@ int CellSystem::solve(const SparsityCache& pattern, const Eigen::VectorXd& b, Ei
   const RowMatrix& Ar = pattern.matrix();
   int iterations = 0;
   if (C.sp.pressure_solver == PressureSolver::multigrid) {
-    if (!mg) mg = std::make_unique<StructPoisson>(C.nx, C.ny);
+    if (!mg) {
+      mg = std::make_unique<StructPoisson>(C.nx, C.ny);
+      // a hierarchy for every solve: a solve is then a function of its matrix alone, and a run
+      // restarted from a checkpoint carries on bit for bit (tested); kept for 20 solves it cost
+      // within this machine's noise of that (docs/cfd.md)
+      mg->reuse_limit = 1;
+    }
     if (pattern.rebuilt()) analysed = false;  // a fallback later must analyse this pattern
     mg->tolerance = tolerance;
     const bool solved = mg->solve(Ar, b, x);

@@ -76,7 +76,7 @@ inline void add_link(SparsityCache& sink, int P, int N, double c) {
 // A symmetric positive definite system on the cells' 5-point stencil (the pressure
 // correction; the implicit solids pressure of the alpha update), solved by the spec's
 // pressure_solver: the sparse LDLT (its ordering and symbolic factorisation once a pattern) or
-// hypre's PFMG-CG (StructPoisson, its hierarchy kept across steps), whose solve that misses its
+// hypre's PFMG-CG (StructPoisson, a hierarchy for every solve), whose solve that misses its
 // tolerance is redone by the LDLT and counted in the report's direct_solves
 // (twofluid2d_pressure.cpp). The LDLT orders the unknowns by METIS' nested dissection: on a
 // 5-point graph of n x 2n cells its factorisation took 0.93x / 0.70x / 0.62x the time of Eigen's

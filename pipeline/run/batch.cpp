@@ -1,8 +1,10 @@
 #include "pipeline/run/batch.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -36,6 +38,8 @@ std::string self_executable() {
 std::vector<BatchResult> run_batch(const std::vector<BatchCase>& cases, int jobs, const std::function<void(std::size_t, const BatchResult&)>& done) {
   std::vector<BatchResult> out(cases.size());
   const std::string exe = self_executable();
+  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int child_threads = std::max(1, cores / std::max(1, std::min(jobs, static_cast<int>(cases.size()))));
   struct Running {
     std::size_t i;
     std::chrono::steady_clock::time_point t0;
@@ -55,7 +59,13 @@ std::vector<BatchResult> run_batch(const std::vector<BatchCase>& cases, int jobs
       std::vector<std::string> argv = {exe};
       argv.insert(argv.end(), cases[i].args.begin(), cases[i].args.end());
       std::string err;
-      const int pid = start_child(argv, (d / "log.txt").string(), err, cases[i].env);
+      // the children share the cores: each gets its part as its threads (a two-fluid step uses
+      // two, cfd::TwoFluidSpec::threads) unless the user or the case set OMP_NUM_THREADS
+      std::vector<std::string> env = cases[i].env;
+      const bool given = std::getenv("OMP_NUM_THREADS") != nullptr ||
+                         std::any_of(env.begin(), env.end(), [](const std::string& e) { return e.rfind("OMP_NUM_THREADS=", 0) == 0; });
+      if (!given) env.push_back(fmt::format("OMP_NUM_THREADS={}", child_threads));
+      const int pid = start_child(argv, (d / "log.txt").string(), err, env);
       if (pid < 0) {
         write_text_atomically(d / "status.toml", fmt::format("status = \"failed\"\nexit_code = 1\nmessage = \"cannot start {}: {}\"\n", exe, err));
         continue;

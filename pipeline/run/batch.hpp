@@ -28,6 +28,8 @@ struct BatchResult {
 [[nodiscard]] std::string self_executable();
 
 //! Runs `cases` `jobs` at a time; `done(i, result)` is called as each finishes (for progress).
+//! Each child gets OMP_NUM_THREADS = cores / (children at a time), at least 1, unless hsgsim's
+//! environment or the case's `env` sets it (a two-fluid step's threads).
 std::vector<BatchResult> run_batch(const std::vector<BatchCase>& cases, int jobs,
                                    const std::function<void(std::size_t, const BatchResult&)>& done = {});
 

@@ -595,14 +595,17 @@ CfdSetup cfd_setup(const Case& c) {
     s.checkpoint_every = c.integer("cfd.transient.checkpoint_every");
     s.bdf2 = c.string("cfd.transient.scheme") == "bdf2";
     s.implicit_solids_pressure = c.string("cfd.transient.solids_pressure") == "implicit";
-    s.pressure_solver = c.string("cfd.transient.pressure_solver") == "multigrid" ? cfd::PressureSolver::multigrid : cfd::PressureSolver::direct;
+    const std::string ps = c.string("cfd.transient.pressure_solver");
+    s.pressure_solver_auto = ps == "auto";
+    s.pressure_solver = ps == "multigrid" ? cfd::PressureSolver::multigrid : cfd::PressureSolver::direct;
     if (s.pressure_solver == cfd::PressureSolver::multigrid && !cfd::StructPoisson::available())
-      throw c.error("cfd.transient.pressure_solver", "multigrid needs hypre (libhypre-dev) at build time and this build has none; allowed: direct");
+      throw c.error("cfd.transient.pressure_solver", "multigrid needs hypre (libhypre-dev) at build time and this build has none; allowed: direct, auto");
     s.pressure_tolerance = c.real("cfd.transient.pressure_tolerance");
     const std::string vs = c.string("cfd.transient.velocity_solver");
+    s.velocity_solver_auto = vs == "auto";
     s.velocity_solver = vs == "amg" ? cfd::LinearSolver::Method::amg : vs == "pfmg" ? cfd::LinearSolver::Method::pfmg : cfd::LinearSolver::Method::ilu;
     if (s.velocity_solver != cfd::LinearSolver::Method::ilu && !cfd::AmgSolver::available())
-      throw c.error("cfd.transient.velocity_solver", fmt::format("{} needs hypre (libhypre-dev) at build time and this build has none; allowed: ilu", vs));
+      throw c.error("cfd.transient.velocity_solver", fmt::format("{} needs hypre (libhypre-dev) at build time and this build has none; allowed: ilu, auto", vs));
   }
   if (mfp_limiter) {
     double L = scene_table(s.scene).length(s);  // the domain's smallest extent
@@ -618,6 +621,12 @@ CfdSetup cfd_setup(const Case& c) {
   check_scales(c, s);
   s.closures = for_case(c, [&] { return std::make_unique<cfd::Closures>(m, mc); });
   return s;
+}
+
+void resolve_solvers(const CfdSetup& s, int cells, cfd::PressureSolver& pressure, cfd::LinearSolver::Method& velocity) {
+  const bool fine = cells >= CfdSetup::kAutoCells && cfd::StructPoisson::available() && cfd::StructBlockPreconditioner::available();
+  pressure = s.pressure_solver_auto ? (fine ? cfd::PressureSolver::multigrid : cfd::PressureSolver::direct) : s.pressure_solver;
+  velocity = s.velocity_solver_auto ? (fine ? cfd::LinearSolver::Method::pfmg : cfd::LinearSolver::Method::ilu) : s.velocity_solver;
 }
 
 std::vector<std::string> scene_names() {

@@ -35,6 +35,10 @@ struct CfdSetup {
   cfd::PressureSolver pressure_solver = cfd::PressureSolver::direct;
   double pressure_tolerance = 1e-10;
   cfd::LinearSolver::Method velocity_solver = cfd::LinearSolver::Method::ilu;
+  //! "auto" (the default of both): the multigrid pressure and the block PFMG from kAutoCells
+  //! cells on (with hypre), the direct pressure and ILU below (resolve_solvers)
+  bool pressure_solver_auto = false, velocity_solver_auto = false;
+  static constexpr int kAutoCells = 8192;
   bool implicit_solids_pressure = false;  //!< cfd.transient.solids_pressure = "implicit"
   double snapshot_interval = 0.05;  //!< [s]
   int cells_z = 2;                  //!< couette transient: cells along the axis
@@ -42,6 +46,11 @@ struct CfdSetup {
   bool shear_floor_default = true;  //!< cfd.friction.shear_floor not given: 1 % of the scene's shear rate
   std::unique_ptr<cfd::Closures> closures;  //!< built and validated
 };
+
+//! The solvers of a transient scene of `cells` cells: the set ones, or for "auto" the measured
+//! cheaper pair (docs/cfd.md): multigrid + pfmg from CfdSetup::kAutoCells cells in a build with
+//! hypre, direct + ilu otherwise.
+void resolve_solvers(const CfdSetup& s, int cells, cfd::PressureSolver& pressure, cfd::LinearSolver::Method& velocity);
 
 //! Reads and checks everything the scene needs; the physics modules' own range checks
 //! come back as InputError naming the case file. Before any work it also checks what the

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "cfd/field.hpp"
+#include "cfd/solver/struct_poisson.hpp"
 #include "pipeline/io/atomic.hpp"
 #include "pipeline/io/checkpoint_h5.hpp"
 #include "pipeline/io/flow_output.hpp"
@@ -247,9 +248,8 @@ int run_transient_case(const Case& c, CfdSetup& setup, const RunOptions& opt) {
     b.flow.dt_max = setup.dt_max;
     b.flow.dt_initial = setup.dt_initial;
     b.flow.bdf2 = setup.bdf2;
-    b.flow.pressure_solver = setup.pressure_solver;
+    resolve_solvers(setup, b.grid->cells(), b.flow.pressure_solver, b.flow.velocity_solver);
     b.flow.pressure_tolerance = setup.pressure_tolerance;
-    b.flow.velocity_solver = setup.velocity_solver;
     b.flow.implicit_solids_pressure = setup.implicit_solids_pressure;
     b.flow.dt_min = setup.dt_min;
     b.flow.validate();
@@ -348,7 +348,16 @@ int run_transient_case(const Case& c, CfdSetup& setup, const RunOptions& opt) {
       next_print = r.time + setup.control.end_time / 20.0;
     }
   };
-  if (!opt.quiet) std::printf("hsgsim: %s, to t = %.4g s\n", sc.what.c_str(), setup.control.end_time);
+  if (!opt.quiet) {
+    std::printf("hsgsim: %s, to t = %.4g s\n", sc.what.c_str(), setup.control.end_time);
+    const auto vs = sc.flow.velocity_solver;
+    std::printf("hsgsim: linear solvers: pressure %s, velocity %s%s\n", sc.flow.pressure_solver == cfd::PressureSolver::multigrid ? "multigrid" : "direct",
+                vs == cfd::LinearSolver::Method::pfmg ? "pfmg" : vs == cfd::LinearSolver::Method::amg ? "amg" : "ilu",
+                !(setup.pressure_solver_auto || setup.velocity_solver_auto) ? ""
+                : !cfd::StructPoisson::available()                         ? " (auto: this build has no hypre)"
+                    : fmt::format(" (auto: {} cells, {} {})", g.cells(), g.cells() >= CfdSetup::kAutoCells ? "at least" : "below", CfdSetup::kAutoCells)
+                          .c_str());
+  }
   cfd::TransientEnd end;
   try {
     end = cfd::run_transient(sc.flow, prog, setup.control, hooks);
@@ -406,9 +415,10 @@ int run_transient_case(const Case& c, CfdSetup& setup, const RunOptions& opt) {
   }
   if (!opt.quiet) {
     const double s = wall_s;
-    std::printf("hsgsim: %s at t = %.5g s after %ld steps (%.1f s wall, %.2f us/cell/step); torque %.6g N m (mean of the last %.3g s)\n",
+    std::printf("hsgsim: %s at t = %.5g s after %ld steps (%.1f s wall, %.2f us/cell/step); torque %.6g N m (mean of the last %.3g s); %d thread%s a step\n",
                 end == cfd::TransientEnd::steady ? "steady" : "end time, NOT steady", prog.flow.time, prog.flow.step, s,
-                prog.flow.step > 0 ? 1e6 * s / (static_cast<double>(prog.flow.step) * g.cells()) : 0.0, tq / k, setup.control.steady_window);
+                prog.flow.step > 0 ? 1e6 * s / (static_cast<double>(prog.flow.step) * g.cells()) : 0.0, tq / k, setup.control.steady_window,
+                solver.threads(), solver.threads() == 1 ? "" : "s");
     std::printf("hsgsim: linear solves: %.0f BiCGSTAB iterations (%.2f a step), %.0f sparse-LU fallbacks\n", prog.linear_iterations,
                 prog.flow.step > 0 ? prog.linear_iterations / static_cast<double>(prog.flow.step) : 0.0, prog.direct_solves);
     if (sc.wall_area > 0.0)

@@ -474,23 +474,34 @@ TEST(PfmgBlocks, TwoFluidFlowEqualsTheIluSolversFlowAndRestartsBitForBit) {
 // momentum's assembly, the solids' momentum solve beside the gas') do the work of one thread
 // in another order only: with each velocity solver (hypre's on the calling thread), the disc
 // impeller's steps, reports and state bit for bit those of one thread.
+namespace {
+// the 800 rpm disc impeller of 1.3 mm beads on a 10 x 20 mesh (test_disc_impeller.cpp's)
+struct CoarseDisc {
+  Closures cl = [] {
+    ModelChoice c;
+    c.temperature = "transport";
+    c.friction_params.shear_floor = 1.0;
+    return Closures(Material{}, c);
+  }();
+  DiscImpellerSetup s = [this] {
+    DiscImpellerSpec d;
+    d.angular_speed = 800.0 * 2.0 * std::numbers::pi / 60.0;
+    d.bed_height = 0.015;
+    d.vessel_height = 0.05;
+    d.cells_r = 10;
+    d.cells_z = 20;
+    d.plate.kind = WallKind::johnson_jackson;
+    d.wall.kind = WallKind::johnson_jackson;
+    return make_disc_impeller(d, cl, Gas{});
+  }();
+};
+}  // namespace
+
 class TwoThreads : public ::testing::TestWithParam<LinearSolver::Method> {};
 TEST_P(TwoThreads, GiveTheAnswersOfOneBitForBit) {
   if (GetParam() != LinearSolver::Method::ilu && !StructBlockPreconditioner::available()) GTEST_SKIP() << "no hypre in this build";
-  Material m;
-  ModelChoice c;
-  c.temperature = "transport";
-  c.friction_params.shear_floor = 1.0;
-  const Closures cl(m, c);
-  DiscImpellerSpec d;
-  d.angular_speed = 800.0 * 2.0 * std::numbers::pi / 60.0;
-  d.bed_height = 0.015;
-  d.vessel_height = 0.05;
-  d.cells_r = 10;
-  d.cells_z = 20;
-  d.plate.kind = WallKind::johnson_jackson;
-  d.wall.kind = WallKind::johnson_jackson;
-  DiscImpellerSetup s = make_disc_impeller(d, cl, Gas{});
+  CoarseDisc disc;
+  DiscImpellerSetup& s = disc.s;
   s.flow.velocity_solver = GetParam();
   s.flow.pressure_solver = GetParam() == LinearSolver::Method::ilu ? PressureSolver::direct : PressureSolver::multigrid;
   s.flow.threads = 1;
@@ -526,3 +537,33 @@ INSTANTIATE_TEST_SUITE_P(VelocitySolver, TwoThreads, ::testing::Values(LinearSol
                          [](const auto& i) {
                            return i.param == LinearSolver::Method::ilu ? "ilu" : i.param == LinearSolver::Method::pfmg ? "pfmg" : "amg";
                          });
+
+// The multigrid pressure sets its hierarchy up for every solve, as the block PFMG does, so a
+// solve is a function of its matrix alone: a run restarted from its state mid-run (what a
+// checkpoint holds) carries on bit for bit with the multigrid pressure and pfmg ("auto" from
+// 8192 cells). With the hierarchy kept for 20 solves it did not (the restart's first solves
+// had a younger hierarchy).
+TEST(StructPoisson, MultigridRunRestartsBitForBit) {
+  if (!StructPoisson::available()) GTEST_SKIP() << "no hypre in this build";
+  CoarseDisc disc;
+  TwoFluidSpec& sp = disc.s.flow;
+  sp.pressure_solver = PressureSolver::multigrid;
+  sp.velocity_solver = LinearSolver::Method::pfmg;
+  TwoFluid2D run(sp, disc.s.initial);
+  for (int k = 0; k < 45; ++k) (void)run.step(1.0);
+  TwoFluid2D again(sp, run.state());
+  int pressure_iterations = 0;
+  for (int k = 0; k < 45; ++k) {
+    const StepReport a = run.step(1.0), b = again.step(1.0);
+    ASSERT_EQ(a.dt, b.dt) << "step " << k;
+    EXPECT_EQ(a.pressure_iterations, b.pressure_iterations);
+    pressure_iterations += a.pressure_iterations;
+  }
+  EXPECT_GT(pressure_iterations, 45);  // solved by the multigrid (not by the LDLT fallback)
+  EXPECT_EQ(again.state().time, run.state().time);
+  EXPECT_EQ(again.state().alpha, run.state().alpha);
+  EXPECT_EQ(again.state().p, run.state().p);
+  EXPECT_EQ(again.state().ws, run.state().ws);
+  EXPECT_EQ(again.state().us, run.state().us);
+  EXPECT_EQ(again.state().theta, run.state().theta);
+}

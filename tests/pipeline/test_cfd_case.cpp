@@ -11,6 +11,7 @@
 
 #include "helpers.hpp"
 
+#include "cfd/solver/struct_poisson.hpp"
 #include "pipeline/case/case.hpp"
 #include "pipeline/case/schema.hpp"
 #include "pipeline/run/cfd_case.hpp"
@@ -307,4 +308,27 @@ TEST(CfdCase, SceneTableIsTheSchemasChoices) {
   const hsgsim::pipeline::KeySpec* k = hsgsim::pipeline::find_key("cfd.scene");
   ASSERT_NE(k, nullptr);
   EXPECT_EQ(hsgsim::pipeline::scene_names(), k->choices);
+}
+
+// "auto", the default of both transient solver keys, resolves by the cells: direct + ilu
+// below 8192, multigrid + pfmg from there (in a build with hypre); a key set by hand is kept.
+TEST(CfdCase, AutoSolversFollowTheCells) {
+  const std::string disc = "[cfd]\nscene = \"disc_impeller\"\n";
+  const CfdSetup s = cfd_setup(Case::from_string(disc, "disc.toml"));
+  EXPECT_TRUE(s.pressure_solver_auto);
+  EXPECT_TRUE(s.velocity_solver_auto);
+  hsgsim::cfd::PressureSolver p{};
+  hsgsim::cfd::LinearSolver::Method v{};
+  resolve_solvers(s, CfdSetup::kAutoCells - 1, p, v);
+  EXPECT_EQ(p, hsgsim::cfd::PressureSolver::direct);
+  EXPECT_EQ(v, hsgsim::cfd::LinearSolver::Method::ilu);
+  resolve_solvers(s, CfdSetup::kAutoCells, p, v);
+  const bool hypre = hsgsim::cfd::StructPoisson::available();
+  EXPECT_EQ(p, hypre ? hsgsim::cfd::PressureSolver::multigrid : hsgsim::cfd::PressureSolver::direct);
+  EXPECT_EQ(v, hypre ? hsgsim::cfd::LinearSolver::Method::pfmg : hsgsim::cfd::LinearSolver::Method::ilu);
+  const CfdSetup set = cfd_setup(Case::from_string(disc, "disc.toml", {"cfd.transient.pressure_solver=\"direct\"", "cfd.transient.velocity_solver=\"ilu\""}));
+  EXPECT_FALSE(set.pressure_solver_auto || set.velocity_solver_auto);
+  resolve_solvers(set, 10 * CfdSetup::kAutoCells, p, v);
+  EXPECT_EQ(p, hsgsim::cfd::PressureSolver::direct);
+  EXPECT_EQ(v, hsgsim::cfd::LinearSolver::Method::ilu);
 }
