@@ -10,29 +10,14 @@
 #include <gtest/gtest.h>
 
 #include "cfd/scenes/disc_impeller.hpp"
+#include "coarse_disc.hpp"
 #include "cfd/scenes/transient.hpp"
 
 using namespace hsgsim::cfd;
 
 namespace {
-Closures closures() {
-  Material m;  // 1.3 mm glass beads
-  ModelChoice c;
-  c.temperature = "transport";
-  c.friction_params.shear_floor = 1.0;
-  return Closures(m, c);
-}
-DiscImpellerSpec coarse(double rpm) {
-  DiscImpellerSpec s;
-  s.angular_speed = rpm * 2.0 * std::numbers::pi / 60.0;
-  s.bed_height = 0.015;
-  s.vessel_height = 0.05;
-  s.cells_r = 10;
-  s.cells_z = 20;
-  s.plate.kind = WallKind::johnson_jackson;
-  s.wall.kind = WallKind::johnson_jackson;
-  return s;
-}
+Closures closures() { return test::disc_closures(); }
+DiscImpellerSpec coarse(double rpm) { return test::coarse_disc(rpm); }
 TransientControl control(double steady_tolerance, double average_window) {
   TransientControl c;
   c.end_time = 3.0;

@@ -9,7 +9,6 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
-#include <numbers>
 #include <vector>
 
 #include <Eigen/SparseCholesky>
@@ -17,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include "beads.hpp"
+#include "coarse_disc.hpp"
 #include "cfd/scenes/disc_impeller.hpp"
 #include "cfd/solver/amg.hpp"
 #include "cfd/solver/linear.hpp"
@@ -475,25 +475,10 @@ TEST(PfmgBlocks, TwoFluidFlowEqualsTheIluSolversFlowAndRestartsBitForBit) {
 // in another order only: with each velocity solver (hypre's on the calling thread), the disc
 // impeller's steps, reports and state bit for bit those of one thread.
 namespace {
-// the 800 rpm disc impeller of 1.3 mm beads on a 10 x 20 mesh (test_disc_impeller.cpp's)
+// the 800 rpm disc impeller of 1.3 mm beads on a 10 x 20 mesh (coarse_disc.hpp)
 struct CoarseDisc {
-  Closures cl = [] {
-    ModelChoice c;
-    c.temperature = "transport";
-    c.friction_params.shear_floor = 1.0;
-    return Closures(Material{}, c);
-  }();
-  DiscImpellerSetup s = [this] {
-    DiscImpellerSpec d;
-    d.angular_speed = 800.0 * 2.0 * std::numbers::pi / 60.0;
-    d.bed_height = 0.015;
-    d.vessel_height = 0.05;
-    d.cells_r = 10;
-    d.cells_z = 20;
-    d.plate.kind = WallKind::johnson_jackson;
-    d.wall.kind = WallKind::johnson_jackson;
-    return make_disc_impeller(d, cl, Gas{});
-  }();
+  Closures cl = test::disc_closures();
+  DiscImpellerSetup s = make_disc_impeller(test::coarse_disc(800), cl, Gas{});
 };
 }  // namespace
 
