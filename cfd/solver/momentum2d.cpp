@@ -79,7 +79,7 @@ class Operator {
 
   // The parts of the balance that do not depend on the velocities (computed once): the
   // corner viscosities, the wall velocities at the corners, and per row the pressure
-  // gradient, source, centrifugal force and the given force.
+  // gradient, source and the given force.
   void precompute() {
     const auto& xf = g_.x_edges();
     const auto& yf = g_.y_edges();
@@ -121,9 +121,8 @@ class Operator {
       for (int i = 1; i < nx_; ++i) {
         const double xw = g_.xc(i - 1), xe = g_.xc(i), rf = xf[static_cast<std::size_t>(i)];
         const double Vol = g_.y_area_between(xw, xe) * g_.dy(j);
-        double body = -(p_.p[c(i, j)] - p_.p[c(i - 1, j)]) / (xe - xw) + p_.source_x(rf, g_.yc(j));
-        if (axi_ && !p_.centrifugal.empty()) body += 0.5 * (p_.centrifugal[c(i - 1, j)] + p_.centrifugal[c(i, j)]);
-        double r = Vol * body;
+        const double body = -(p_.p[c(i, j)] - p_.p[c(i - 1, j)]) / (xe - xw) + p_.source_x(rf, g_.yc(j));
+        double r = Vol * body;  // (the centrifugal force: add_centrifugal, after the assembly)
         if (!p_.force_u.empty()) r += p_.force_u[ui(i, j)];
         rhs_[static_cast<std::size_t>(j * (nx_ - 1) + (i - 1))] = r;
       }
@@ -371,6 +370,23 @@ void check(const MomentumProblem2D& p) {
 }
 }  // namespace
 
+void add_centrifugal(const Grid2D& g, const std::vector<double>& centrifugal, Eigen::VectorXd& b) {
+  const int nx = g.nx(), ny = g.ny();
+  if (centrifugal.size() != static_cast<std::size_t>(g.cells()) || b.size() < (nx - 1) * ny)
+    throw std::invalid_argument(fmt::format("momentum: {} centrifugal values for {} cells, or a right side of {} for {} u rows", centrifugal.size(),
+                                            g.cells(), b.size(), (nx - 1) * ny));
+  auto f = [&](int i, int j) { return centrifugal[static_cast<std::size_t>(g.cell(i, j))]; };
+  for (int j = 0; j < ny; ++j)
+    for (int i = 1; i < nx; ++i)  // a force: it leaves A x = b's right side
+      b(j * (nx - 1) + i - 1) -= g.y_area_between(g.xc(i - 1), g.xc(i)) * g.dy(j) * (0.5 * (f(i - 1, j) + f(i, j)));
+}
+
+namespace {
+void add_centrifugal(const MomentumProblem2D& p, Eigen::VectorXd& b) {
+  if (p.grid->geometry() == Geometry2D::axisymmetric && !p.centrifugal.empty()) add_centrifugal(*p.grid, p.centrifugal, b);
+}
+}  // namespace
+
 MomentumSystem assemble_momentum(const MomentumProblem2D& p) {
   check(p);
   Operator op(p);
@@ -378,6 +394,7 @@ MomentumSystem assemble_momentum(const MomentumProblem2D& p) {
   T.reserve(static_cast<std::size_t>(op.unknowns()) * 24);
   MomentumSystem s;
   op.linear_rows([&T](int r, int c, double v) { T.emplace_back(r, c, v); }, s.b);
+  add_centrifugal(p, s.b);
   s.A.resize(op.unknowns(), op.unknowns());
   s.A.setFromTriplets(T.begin(), T.end());
   return s;
@@ -386,7 +403,10 @@ MomentumSystem assemble_momentum(const MomentumProblem2D& p) {
 const SparsityCache::Matrix& assemble_momentum(const MomentumProblem2D& p, SparsityCache& cache, Eigen::VectorXd& b) {
   check(p);
   Operator op(p);
-  return cache.assemble(op.unknowns(), [&](SparsityCache& sink) { op.linear_rows([&sink](int r, int c, double v) { sink.add(r, c, v); }, b); });
+  const SparsityCache::Matrix& A =
+      cache.assemble(op.unknowns(), [&](SparsityCache& sink) { op.linear_rows([&sink](int r, int c, double v) { sink.add(r, c, v); }, b); });
+  add_centrifugal(p, b);
+  return A;
 }
 
 MomentumSystem assemble_momentum_by_differences(const MomentumProblem2D& p) {
@@ -438,6 +458,7 @@ MomentumSystem assemble_momentum_by_differences(const MomentumProblem2D& p) {
   s.A.resize(N, N);
   s.A.setFromTriplets(T.begin(), T.end());
   s.b = -R0;
+  add_centrifugal(p, s.b);
   return s;
 }
 

@@ -70,6 +70,12 @@ const SparsityCache::Matrix& assemble_momentum(const MomentumProblem2D& p, Spars
 //! coloured 3 x 3 per component: 18 residual evaluations. The reference the direct assembly
 //! above is tested against.
 [[nodiscard]] MomentumSystem assemble_momentum_by_differences(const MomentumProblem2D& p);
+//! Adds a centrifugal force (per cell rho alpha w^2 / r [N/m^3], axisymmetric) to the right
+//! side b of a system assembled above: on each u row the mean of its two cells times its
+//! control volume. The one place of that term: the assemblies above add
+//! MomentumProblem2D::centrifugal with it, and the transient solver adds the new swirl's to a
+//! system assembled before the swirl was solved.
+void add_centrifugal(const Grid2D& g, const std::vector<double>& centrifugal, Eigen::VectorXd& b);
 //! The velocities of a solution x of the system, with the boundary values of `p`.
 [[nodiscard]] MomentumSolution momentum_velocities(const MomentumProblem2D& p, const Eigen::VectorXd& x);
 //! The same into `out` (its storage reused).

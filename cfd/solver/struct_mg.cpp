@@ -127,7 +127,6 @@ struct StructBlockPreconditioner::Impl {
   // (-1: a coupling to an earlier block, -2: to a later one)
   std::vector<int> outer, inner, slot;
   bool analysed = false, ready = false;  // the slots are the pattern's; the last setup() succeeded
-
 };
 
 bool StructBlockPreconditioner::available() { return true; }

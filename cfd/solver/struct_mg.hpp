@@ -21,8 +21,8 @@
 //! must tile the unknowns in order. The hierarchies are set up afresh for every matrix: PFMG's
 //! set-up costs about a V-cycle, and keeping them for 5 or 20 steps measured the same to within
 //! this machine's scatter (5 %, 8k-131k cells), so a solve is a function of its matrix alone and
-//! a restart repeats the run bit for bit (with the direct pressure; the multigrid pressure keeps
-//! its hierarchy).
+//! a restart repeats the run bit for bit (the multigrid pressure, too, sets its hierarchy up for
+//! every solve).
 //!
 //! Without hypre at build time `available()` is false and the constructor throws.
 
@@ -49,8 +49,6 @@ class StructBlockPreconditioner {
   ~StructBlockPreconditioner();
   StructBlockPreconditioner(const StructBlockPreconditioner&) = delete;
   StructBlockPreconditioner& operator=(const StructBlockPreconditioner&) = delete;
-
-
 
   //! Takes A's values (n x n, row-major, compressed; the blocks' own entries on the 9-point
   //! stencil, std::invalid_argument otherwise) and sets the hierarchies up. False when a

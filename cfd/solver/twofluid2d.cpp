@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <numbers>
-#include <exception>
 #include <stdexcept>
 
 #include <fmt/format.h>

@@ -140,9 +140,9 @@ struct TwoFluidSpec {
   //! (where it stops at a bound the measured torque is out of reach: StepReport::slip_saturated)
   double slip_response = 0.05;  //!< [s]
   //! Threads of a step: 0 as many as OpenMP allows (OMP_NUM_THREADS; the cores), 1 one; more
-  //! than 2 count as 2. A step has work for two: the swirl's solve beside the in-plane momentum's assembly, and the solids'
-  //! momentum solve beside the gas' (not with velocity_solver = amg, whose hypre calls stay on
-  //! the calling thread). Each thread writes its own arrays and the work is the same as in turn,
+  //! than 2 count as 2. A step has work for two: the swirl's solve beside the in-plane
+  //! momentum's assembly, and the solids' momentum solve beside the gas' (not with
+  //! velocity_solver = amg, whose hypre calls stay on the calling thread). Each thread writes its own arrays and the work is the same as in turn,
   //! so the answers do not depend on the threads, bit for bit (tested).
   int threads = 0;
 

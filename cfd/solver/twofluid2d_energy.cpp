@@ -148,8 +148,8 @@ void solve_energy_stage(StepContext& C) {
     Eigen::VectorXd& th = W.th;
     th = Eigen::Map<const Eigen::VectorXd>(o.theta.data(), n);
     const std::vector<GridBlock> cells{GridBlock{0, nx, ny, true}};  // pfmg: Theta by multigrid
-    if (!solve_system(W.energy_solver, A, W.eb, th, rep, C.sp.velocity_solver, cells))
-      throw TwoFluidFailure(fmt::format("granular energy: singular system at t = {} s", o.time + dt));
+    auto singular = [&] { return TwoFluidFailure(fmt::format("granular energy: singular system at t = {} s", o.time + dt)); };
+    if (!solve_system(W.energy_solver, A, W.eb, th, rep, C.sp.velocity_solver, cells)) throw singular();
     // the M-matrix with a positive right side has a positive solution; an iterative solve to its
     // relative tolerance can still land a cell of tiny Theta at or below 0 (seen with AMG at the
     // implicit solids pressure's first steps, and with pfmg in the first steps from rest at 32k
@@ -163,11 +163,10 @@ void solve_energy_stage(StepContext& C) {
         ~Restore() { ls.tolerance = tol; }
       } restore{ls, ls.tolerance};
       ls.tolerance = 1e-4 * restore.tol;
-      const bool ok = solve_system(ls, A, W.eb, th, rep, C.sp.velocity_solver, cells);
-      if (!ok) throw TwoFluidFailure(fmt::format("granular energy: singular system at t = {} s", o.time + dt));
+      if (!solve_system(ls, A, W.eb, th, rep, C.sp.velocity_solver, cells)) throw singular();
     }
     if (th.minCoeff() <= 0.0) {
-      if (!W.energy_solver.solve_direct(A, W.eb, th)) throw TwoFluidFailure(fmt::format("granular energy: singular system at t = {} s", o.time + dt));
+      if (!W.energy_solver.solve_direct(A, W.eb, th)) throw singular();
       ++rep.direct_solves;
     }
     for (std::size_t c = 0; c < un; ++c) s.theta[c] = th(static_cast<Eigen::Index>(c));

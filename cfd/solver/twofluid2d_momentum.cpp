@@ -28,7 +28,7 @@ void assemble_momentum_phase(StepContext& C, int k) {
   const std::array<std::vector<double>, 4>& wfrac_s = W.wfrac_s;
   const double dt = C.dt, eps = C.eps, rs = C.rs, rg = C.rg;
   const bool bdf2 = C.bdf2, alpha_form = C.alpha_form;
-  const double a1c = C.a1c, a2 = C.a2, a0 = C.a0;
+  const double a0 = C.a0, a1c = C.a1c, a2 = C.a2;
   const int nx = C.nx, ny = C.ny;
 
   auto shear_factor = [&](int side, bool gas_phase) {
@@ -135,19 +135,18 @@ void solve_momentum_phase(StepContext& C, int k, StepReport& rep) {
   const int nx = C.nx, ny = C.ny;
   const bool gas_phase = k == 1;
   TwoFluidCache::Phase& P = W.ph[static_cast<std::size_t>(k)];
-  // the centrifugal force of the new swirl, rho alpha w^2 / r at the cells, the mean of the
-  // face's two cells times the u control volume (cfd::assemble_momentum's centrifugal term; a
-  // force, so it leaves A x = b's right side)
+  // the centrifugal force of the new swirl, rho alpha w^2 / r at the cells
   if (G.axi) {
     const std::vector<double>& a1 = s.alpha;
     const std::vector<double>& w = gas_phase ? s.wg : s.ws;
     const double rho = gas_phase ? C.rg : C.rs;
-    auto cen = [&](int i, int j) {
-      const std::size_t c = G.c(i, j);
-      return rho * (gas_phase ? 1.0 - a1[c] : a1[c] + C.eps) * w[c] * w[c] / g.xc(i);
-    };
+    P.cen.resize(C.un);
     for (int j = 0; j < ny; ++j)
-      for (int i = 1; i < nx; ++i) P.b(j * (nx - 1) + i - 1) -= G.vol_u(i, j) * (0.5 * (cen(i - 1, j) + cen(i, j)));
+      for (int i = 0; i < nx; ++i) {
+        const std::size_t c = G.c(i, j);
+        P.cen[c] = rho * (gas_phase ? 1.0 - a1[c] : a1[c] + C.eps) * w[c] * w[c] / g.xc(i);
+      }
+    add_centrifugal(g, P.cen, P.b);
   }
   const RowMatrix& A = W.momentum[static_cast<std::size_t>(k)].matrix();
   const auto& u0 = gas_phase ? o.ug : o.us;

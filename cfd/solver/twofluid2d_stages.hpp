@@ -119,6 +119,7 @@ struct TwoFluidCache {
   Eigen::VectorXd b, w, rhs, pc, eb, th;
   struct Phase {
     MomentumProblem2D mp;
+    std::vector<double> cen;  // the centrifugal force of the new swirl per cell (axisymmetric)
     Eigen::VectorXd x, b, diag;
     MomentumSolution v;
   };

@@ -10,7 +10,6 @@
 #include <fmt/format.h>
 
 #include "cfd/field.hpp"
-#include "cfd/solver/struct_poisson.hpp"
 #include "pipeline/io/atomic.hpp"
 #include "pipeline/io/checkpoint_h5.hpp"
 #include "pipeline/io/flow_output.hpp"
@@ -353,10 +352,7 @@ int run_transient_case(const Case& c, CfdSetup& setup, const RunOptions& opt) {
     const auto vs = sc.flow.velocity_solver;
     std::printf("hsgsim: linear solvers: pressure %s, velocity %s%s\n", sc.flow.pressure_solver == cfd::PressureSolver::multigrid ? "multigrid" : "direct",
                 vs == cfd::LinearSolver::Method::pfmg ? "pfmg" : vs == cfd::LinearSolver::Method::amg ? "amg" : "ilu",
-                !(setup.pressure_solver_auto || setup.velocity_solver_auto) ? ""
-                : !cfd::StructPoisson::available()                         ? " (auto: this build has no hypre)"
-                    : fmt::format(" (auto: {} cells, {} {})", g.cells(), g.cells() >= CfdSetup::kAutoCells ? "at least" : "below", CfdSetup::kAutoCells)
-                          .c_str());
+                setup.pressure_solver_auto || setup.velocity_solver_auto ? fmt::format(" (auto, for {} cells)", g.cells()).c_str() : "");
   }
   cfd::TransientEnd end;
   try {

@@ -393,25 +393,22 @@ TEST(PfmgBlocks, NinePointBlockSolvesToTheTolerance) {
   for (int c = 0; c < n; ++c) b(c) = std::sin(0.11 * c) + 0.5;
   const Eigen::VectorXd x_direct = lu_solution(A, b);
   ASSERT_EQ(x_direct.size(), n);
-  LinearSolver mg;
-  mg.method = LinearSolver::Method::pfmg;
-  mg.blocks = {GridBlock{0, nx, ny, true}, GridBlock{m, nx, ny, true}};
-  mg.tolerance = 1e-10;
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
-  ASSERT_TRUE(mg.solve(A, b, x));
-  EXPECT_FALSE(mg.used_fallback());
-  EXPECT_LE((x - x_direct).norm() / x_direct.norm(), 1e-8);
-  EXPECT_LE(mg.iterations(), 30);
-  // the second block by its diagonal alone: still the solution, in more iterations
-  LinearSolver jac;
-  jac.method = LinearSolver::Method::pfmg;
-  jac.blocks = {GridBlock{0, nx, ny, true}, GridBlock{m, nx, ny, false}};
-  jac.tolerance = 1e-10;
-  Eigen::VectorXd y = Eigen::VectorXd::Zero(n);
-  ASSERT_TRUE(jac.solve(A, b, y));
-  EXPECT_FALSE(jac.used_fallback());
-  EXPECT_LE((y - x_direct).norm() / x_direct.norm(), 1e-8);
-  std::printf("PfmgBlocks 9-point: %d iterations with both blocks by multigrid, %d with the second by its diagonal\n", mg.iterations(), jac.iterations());
+  // the LU's solution with the second block by multigrid (at most 30 iterations) or by its
+  // diagonal alone (more iterations)
+  auto solve = [&](bool second_multigrid) {
+    LinearSolver ls;
+    ls.method = LinearSolver::Method::pfmg;
+    ls.blocks = {GridBlock{0, nx, ny, true}, GridBlock{m, nx, ny, second_multigrid}};
+    ls.tolerance = 1e-10;
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+    EXPECT_TRUE(ls.solve(A, b, x));
+    EXPECT_FALSE(ls.used_fallback());
+    EXPECT_LE((x - x_direct).norm() / x_direct.norm(), 1e-8);
+    return ls.iterations();
+  };
+  const int both = solve(true), jacobi = solve(false);
+  EXPECT_LE(both, 30);
+  std::printf("PfmgBlocks 9-point: %d iterations with both blocks by multigrid, %d with the second by its diagonal\n", both, jacobi);
 }
 
 TEST(PfmgBlocks, RefusesWhatIsNotItsLayout) {
