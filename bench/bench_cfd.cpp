@@ -157,7 +157,9 @@ void BM_Couette2DStep(benchmark::State& st) {
 // pressure (PFMG) and ILU(0), 2 the multigrid pressure and BoomerAMG for the rest; 3 and 4 are
 // 0 and 2 with the implicit solids pressure (its steps larger: a step's cost, not a run's;
 // bench/time_to_steady.py times whole runs)
-BENCHMARK(BM_DiscImpellerStep)->ArgsProduct({{16, 32, 64, 128, 256, 316}, {0, 1, 2, 3, 4, 5, 6}})->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Couette2DStep)->ArgsProduct({{45, 90, 180, 360, 720, 894}, {0, 1, 2, 3, 4, 5, 6}})->Unit(benchmark::kMillisecond);
+// (wall-clock time: a step runs on two threads where OMP_NUM_THREADS allows; the per-cell
+// counter, a rate, then follows it too, not the calling thread's CPU time)
+BENCHMARK(BM_DiscImpellerStep)->ArgsProduct({{16, 32, 64, 128, 256, 316}, {0, 1, 2, 3, 4, 5, 6}})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Couette2DStep)->ArgsProduct({{45, 90, 180, 360, 720, 894}, {0, 1, 2, 3, 4, 5, 6}})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

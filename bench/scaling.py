@@ -21,7 +21,7 @@ SIZES = {"DiscImpellerStep": [16, 32, 64, 128, 256, 316], "Couette2DStep": [45, 
 
 
 def one(bench, name, size, solver, threads):
-    out = subprocess.run([bench, f"--benchmark_filter=^BM_{name}/{size}/{solver}$", "--benchmark_format=json", "--benchmark_min_time=2"],
+    out = subprocess.run([bench, f"--benchmark_filter=^BM_{name}/{size}/{solver}(/real_time)?$", "--benchmark_format=json", "--benchmark_min_time=2"],
                          check=True, capture_output=True, text=True, env=dict(os.environ, OMP_NUM_THREADS=str(threads))).stdout
     b = json.loads(out)["benchmarks"][0]
     return {k: b[k] for k in ("real_time", "us_per_cell_step", "cells", "linear_iterations", "pressure_iterations", "peak_rss_B_per_cell")}

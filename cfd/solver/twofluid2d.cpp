@@ -1,9 +1,7 @@
 #include "cfd/solver/twofluid2d.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <exception>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
@@ -15,6 +13,7 @@
 
 #include "cfd/solver/amg.hpp"
 #include "cfd/solver/struct_poisson.hpp"
+#include "cfd/solver/task_graph.hpp"
 #include "cfd/solver/twofluid2d_stages.hpp"
 
 namespace hsgsim::cfd {
@@ -232,44 +231,6 @@ double TwoFluid2D::choose_step(double t_stop, std::string& limit, int& cell) con
   return dt;
 }
 
-namespace {
-// Runs first() and second() on two threads when `two`, first() on the calling thread (it may call
-// hypre, whose MPI is initialised FUNNELED); in turn otherwise (and where OpenMP gives one
-// thread). An exception of either is rethrown after both, first()'s before second()'s: the
-// one that running them in turn would have thrown (in turn, second() is not run after first() threw).
-template <class First, class Second> void side_by_side(bool two, First&& first, Second&& second) {
-  std::exception_ptr e1, e2;
-  auto run = [](auto& f, std::exception_ptr& e) {
-    try {
-      f();
-    } catch (...) {
-      e = std::current_exception();
-    }
-  };
-  bool second_ran = false;
-#ifdef _OPENMP
-  if (two) {
-#pragma omp parallel num_threads(2)
-    {
-      if (omp_get_thread_num() == 0) run(first, e1);
-      else {
-        run(second, e2);
-        second_ran = true;
-      }
-    }
-  } else {
-    run(first, e1);
-  }
-#else
-  (void)two;
-  run(first, e1);
-#endif
-  if (!second_ran && !e1) run(second, e2);  // in turn: not after a failure of first()
-  if (e1) std::rethrow_exception(e1);
-  if (e2) std::rethrow_exception(e2);
-}
-}  // namespace
-
 int TwoFluid2D::threads() const {
 #ifdef _OPENMP
   return std::min({spec_.threads > 0 ? spec_.threads : omp_get_max_threads(), omp_get_thread_limit(), 2});
@@ -279,27 +240,31 @@ int TwoFluid2D::threads() const {
 }
 
 // One step: the stages of twofluid2d.hpp's numbered list, one file each (twofluid2d_stages.hpp);
-// stage 4's assembly beside stage 3, and its two phases' solves beside each other, on two
-// threads where there are two (TwoFluidSpec::threads).
+// stages 3 to 5's pieces as a task graph on two threads where there are two
+// (TwoFluidSpec::threads): the swirl's solve, each phase's momentum assembly, then each phase's
+// solve (it needs the swirl) and the pressure matrix (it needs both assemblies' diagonals);
+// which thread takes which piece follows the pieces' times in the last step (at 2k cells the
+// assemblies first, at 8k the swirl and the solids' solve: the longest chains first).
 void TwoFluid2D::advance(double dt, TwoFluidState& nx_state, StepReport& rep) const {
   nx_state = s_;
   detail::StepContext C(spec_, s_, nx_state, *cache_, rep, dt);
-  const bool two = threads() > 1;
+  C.two_threads = threads() > 1;
   detail::update_alpha(C);       // 1.
   detail::evaluate_closures(C);  // 2.
-  detail::prepare_momentum(C);   // 3. and 4.'s assembly: the second thread assembles the phases'
-  // systems in turn, the first, done with the swirl, the one not yet begun (if any)
-  std::atomic<int> next_phase{0};
-  auto assemble = [&] {
-    for (int k = next_phase++; k < 2; k = next_phase++) detail::assemble_momentum_phase(C, k);
-  };
-  side_by_side(two, [&] {
-    detail::solve_swirl(C);
-    assemble();
-  }, assemble);
-  StepReport gas;  // 4.'s solves: the gas' counted apart, then summed
-  side_by_side(two && spec_.velocity_solver != LinearSolver::Method::amg, [&] { detail::solve_momentum_phase(C, 0, rep); },
-               [&] { detail::solve_momentum_phase(C, 1, gas); });
+  detail::prepare_momentum(C);
+  // hypre (the calling thread's only): the swirl's and the solids' systems with pfmg or amg,
+  // the gas' with amg
+  const bool hypre = spec_.velocity_solver != LinearSolver::Method::ilu, hypre_gas = spec_.velocity_solver == LinearSolver::Method::amg;
+  StepReport gas;  // the gas' solve counted apart, then summed
+  TaskGraph tasks;
+  const int swirl = tasks.add([&] { detail::solve_swirl(C); }, {}, hypre);  // 3.
+  const int solids = tasks.add([&] { detail::assemble_momentum_phase(C, 0); });
+  const int gas_phase = tasks.add([&] { detail::assemble_momentum_phase(C, 1); });
+  tasks.add([&] { detail::prepare_pressure(C); }, {solids, gas_phase});
+  tasks.add([&] { detail::solve_momentum_phase(C, 0, rep); }, {swirl, solids}, hypre);  // 4.
+  tasks.add([&] { detail::solve_momentum_phase(C, 1, gas); }, {swirl, gas_phase}, hypre_gas);
+  tasks.run(C.two_threads, cache_->task_seconds);  // who takes what: by the last step's times
+  cache_->task_seconds = tasks.seconds();
   rep.linear_iterations += gas.linear_iterations;
   rep.direct_solves += gas.direct_solves;
   rep.amg_fallbacks += gas.amg_fallbacks;

@@ -102,7 +102,7 @@ void evaluate_closures(StepContext& C) {
   for (auto* v : {&K, &mus, &lam, &ps, &mug}) v->resize(un);
   if (alpha_form) W.pprime.resize(un);
   L.resize(un);
-  for (int j = 0; j < ny; ++j)
+  C.for_rows([&](int j) {  // (each cell's own values)
     for (int i = 0; i < nx; ++i) {
       const std::size_t c = G.c(i, j);
       L[c] = cl.at(a1[c] + eps, o.theta[c], o.shear[c]);
@@ -115,6 +115,7 @@ void evaluate_closures(StepContext& C) {
       const double du = ug_c[0] - us_c[0], dv = ug_c[1] - us_c[1], dw = o.wg[c] - o.ws[c];
       K[c] = cl.drag().coefficient(a1[c] + eps, std::sqrt(du * du + dv * dv + dw * dw), mat, gas);
     }
+  });
 
   // wall data per side: the swirl wall viscosities (solids: per face from the wall law; gas: no slip or free)
   std::array<std::vector<double>, 4>&wmu_s = W.wmu_s, &wmu_g = W.wmu_g;

@@ -123,7 +123,7 @@ void assemble_momentum_phase(StepContext& C, int k) {
       if (alpha_form && !gas_phase)
         mp.force_v[f] -= V * 0.5 * (W.pprime[a] + W.pprime[b]) * (a1[b] - a1[a]) / (g.yc(j) - g.yc(j - 1));
     }
-  (void)assemble_momentum(mp, W.momentum[static_cast<std::size_t>(k)], P.b);
+  P.diag = -assemble_momentum(mp, W.momentum[static_cast<std::size_t>(k)], P.b).diagonal();  // the pressure correction's D_k
 }
 
 void solve_momentum_phase(StepContext& C, int k, StepReport& rep) {
@@ -162,7 +162,6 @@ void solve_momentum_phase(StepContext& C, int k, StepReport& rep) {
   if (!gas_phase) blocks = {GridBlock{0, nx - 1, ny, true}, GridBlock{(nx - 1) * ny, nx, ny - 1, true}};
   if (!solve_system(W.momentum_solver[static_cast<std::size_t>(k)], A, P.b, P.x, rep, C.sp.velocity_solver, blocks))
     throw TwoFluidFailure(fmt::format("{} momentum: singular system at t = {} s", gas_phase ? "gas" : "solids", o.time + C.dt));
-  P.diag = -A.diagonal();
   momentum_velocities(P.mp, P.x, P.v);
 }
 

@@ -39,6 +39,26 @@ double face_alpha(const Geo& G, const std::vector<double>& a, int dir, int i, in
 
 }  // namespace
 
+void CellSystem::factorize_ldlt(const SparsityCache& pattern, const StepContext& C, const char* what) {
+  const RowMatrix& Ar = pattern.matrix();
+  // one pattern: the ordering and symbolic factorisation are computed once
+  if (pattern.rebuilt() || matrix.nonZeros() != Ar.nonZeros() || !analysed) {
+    matrix = Ar;
+    ldlt.analyzePattern(matrix);
+    analysed = true;
+  } else {
+    std::copy(Ar.valuePtr(), Ar.valuePtr() + Ar.nonZeros(), matrix.valuePtr());  // symmetric: row- and column-major arrays agree
+  }
+  ldlt.factorize(matrix);
+  if (ldlt.info() != Eigen::Success) throw TwoFluidFailure(fmt::format("{}: singular system at t = {} s", what, C.o.time + C.dt));
+}
+
+void CellSystem::factorize(const SparsityCache& pattern, const StepContext& C, const char* what) {
+  if (C.sp.pressure_solver == PressureSolver::multigrid) return;
+  factorize_ldlt(pattern, C, what);
+  factorized_ = true;
+}
+
 int CellSystem::solve(const SparsityCache& pattern, const Eigen::VectorXd& b, Eigen::VectorXd& x, const StepContext& C, double tolerance,
                       const char* what) {
   const RowMatrix& Ar = pattern.matrix();
@@ -58,41 +78,28 @@ int CellSystem::solve(const SparsityCache& pattern, const Eigen::VectorXd& b, Ei
     if (solved) return iterations;
     ++C.rep.direct_solves;  // counted like the other systems' fallbacks
   }
-  // one pattern: the ordering and symbolic factorisation are computed once
-  if (pattern.rebuilt() || matrix.nonZeros() != Ar.nonZeros() || !analysed) {
-    matrix = Ar;
-    ldlt.analyzePattern(matrix);
-    analysed = true;
-  } else {
-    std::copy(Ar.valuePtr(), Ar.valuePtr() + Ar.nonZeros(), matrix.valuePtr());  // symmetric: row- and column-major arrays agree
-  }
-  ldlt.factorize(matrix);
-  if (ldlt.info() != Eigen::Success) throw TwoFluidFailure(fmt::format("{}: singular system at t = {} s", what, C.o.time + C.dt));
+  if (!factorized_) factorize_ldlt(pattern, C, what);
+  factorized_ = false;
   x = ldlt.solve(b);
   return iterations;
 }
 
-void correct_pressure(StepContext& C) {
+void prepare_pressure(StepContext& C) {
   const Geo& G = C.G;
   const Grid2D& g = C.g;
-  const auto& B = C.B;
   const TwoFluidState& o = C.o;
-  TwoFluidState& s = C.s;
-  const std::vector<double>& a1 = s.alpha;  // alpha^{n+1}
+  const std::vector<double>& a1 = C.s.alpha;  // alpha^{n+1}
   TwoFluidCache& W = C.W;
   const std::vector<double>& K = W.K;
   const double amax = C.amax, band = C.band;
   const int nx = C.nx, ny = C.ny, n = C.n;
-  const std::size_t un = C.un, off = C.off, nf = C.nf;
-  std::array<TwoFluidCache::Phase, 2>& ph = W.ph;
+  const std::size_t off = C.off, nf = C.nf;
+  const std::array<TwoFluidCache::Phase, 2>& ph = W.ph;
 
-  // per face: alpha~ (the transported solids face fraction), D_s, D_g, area, distance
+  // per face: alpha~ (the solids face fraction of the mixture flux: upwind of the last step's
+  // solids velocity, so that all of this needs no predicted velocity), D_s, D_g, area, distance
   std::vector<double>&at = W.at, &Ds = W.Ds, &Dg = W.Dg, &coef = W.coef;
   for (auto* v : {&at, &Ds, &Dg, &coef}) v->assign(nf, 0.0);
-  std::vector<double>& us = ph[0].v.u;
-  std::vector<double>& vs = ph[0].v.v;
-  std::vector<double>& ug = ph[1].v.u;
-  std::vector<double>& vg = ph[1].v.v;
   auto pea = [&](std::size_t f, int unknown, double V, double ka, double as_, double ag_, double area, double dist) {
     const double a_s = ph[0].diag(unknown), a_g = ph[1].diag(unknown), kv = ka * V;
     const double det = a_s * a_g - kv * kv;
@@ -104,18 +111,18 @@ void correct_pressure(StepContext& C) {
   for (int j = 0; j < ny; ++j)
     for (int i = 1; i < nx; ++i) {
       const std::size_t f = G.ux(i, j), a = G.c(i - 1, j), b = G.c(i, j);
-      at[f] = face_alpha(G, a1, 0, i, j, us[f] > 0.0, amax, band);
+      at[f] = face_alpha(G, a1, 0, i, j, o.us[f] > 0.0, amax, band);
       pea(f, j * (nx - 1) + i - 1, G.vol_u(i, j), 0.5 * (K[a] + K[b]), 0.5 * (a1[a] + a1[b]), 1.0 - 0.5 * (a1[a] + a1[b]), g.area_x(i, j),
           g.xc(i) - g.xc(i - 1));
     }
   for (int j = 1; j < ny; ++j)
     for (int i = 0; i < nx; ++i) {
       const std::size_t f = off + G.vy(i, j), a = G.c(i, j - 1), b = G.c(i, j);
-      at[f] = face_alpha(G, a1, 1, i, j, vs[G.vy(i, j)] > 0.0, amax, band);
+      at[f] = face_alpha(G, a1, 1, i, j, o.vs[G.vy(i, j)] > 0.0, amax, band);
       pea(f, nu_unknowns + (j - 1) * nx + i, G.vol_v(i, j), 0.5 * (K[a] + K[b]), 0.5 * (a1[a] + a1[b]), 1.0 - 0.5 * (a1[a] + a1[b]),
           g.area_y(i, j), g.yc(j) - g.yc(j - 1));
     }
-  const bool open_top = B[3].kind == BoundaryKind::open;
+  const bool open_top = C.B[3].kind == BoundaryKind::open;
   if (open_top)
     for (int i = 0; i < nx; ++i) {
       const std::size_t f = off + G.vy(i, ny), below = off + G.vy(i, ny - 1);
@@ -123,40 +130,60 @@ void correct_pressure(StepContext& C) {
       at[f] = 0.0;
       coef[f] = g.area_y(i, ny) * Dg[f] / (G.yf(ny) - g.yc(ny - 1));
     }
-  // the predicted net volume outflow of each cell, and the Laplacian of p'
-  auto total_flux = [&](std::size_t f, double u_s, double u_g, double area) { return area * (at[f] * u_s + (1.0 - at[f]) * u_g); };
-  Eigen::VectorXd& rhs = W.rhs;
+  // the Laplacian of p'
   SparsityCache& PC = W.pressure_pattern;
   double cmax = 0.0;
   for (double c : coef) cmax = std::max(cmax, c);
   PC.assemble(n, [&](SparsityCache& sink) {
-    rhs.setZero(n);
     for (int j = 0; j < ny; ++j)
-      for (int i = 1; i < nx; ++i) {
-        const std::size_t f = G.ux(i, j);
-        const double F = total_flux(f, us[f], ug[f], g.area_x(i, j));
-        rhs(g.cell(i - 1, j)) -= F;
-        rhs(g.cell(i, j)) += F;
-        add_link(sink, g.cell(i - 1, j), g.cell(i, j), coef[f]);
-      }
+      for (int i = 1; i < nx; ++i) add_link(sink, g.cell(i - 1, j), g.cell(i, j), coef[G.ux(i, j)]);
     for (int j = 1; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        const std::size_t f = off + G.vy(i, j);
-        const double F = total_flux(f, vs[G.vy(i, j)], vg[G.vy(i, j)], g.area_y(i, j));
-        rhs(g.cell(i, j - 1)) -= F;
-        rhs(g.cell(i, j)) += F;
-        add_link(sink, g.cell(i, j - 1), g.cell(i, j), coef[f]);
-      }
+      for (int i = 0; i < nx; ++i) add_link(sink, g.cell(i, j - 1), g.cell(i, j), coef[off + G.vy(i, j)]);
     if (open_top)
-      for (int i = 0; i < nx; ++i) {
-        const std::size_t f = off + G.vy(i, ny);
-        rhs(g.cell(i, ny - 1)) -= g.area_y(i, ny) * vg[G.vy(i, ny)];
-        sink.add(g.cell(i, ny - 1), g.cell(i, ny - 1), coef[f]);
-      } else {
-      // closed: p' is fixed up to a constant; pinning cell 0 leaves every other row exact
-      sink.add(0, 0, cmax);
-    }
+      for (int i = 0; i < nx; ++i) sink.add(g.cell(i, ny - 1), g.cell(i, ny - 1), coef[off + G.vy(i, ny)]);
+    else sink.add(0, 0, cmax);  // closed: p' is fixed up to a constant; pinning cell 0 leaves every other row exact
   });
+  W.pressure.factorize(PC, C, "pressure correction");
+}
+
+void correct_pressure(StepContext& C) {
+  const Geo& G = C.G;
+  const Grid2D& g = C.g;
+  const TwoFluidState& o = C.o;
+  TwoFluidState& s = C.s;
+  const std::vector<double>& a1 = s.alpha;  // alpha^{n+1}
+  TwoFluidCache& W = C.W;
+  const double amax = C.amax, band = C.band;
+  const int nx = C.nx, ny = C.ny, n = C.n;
+  const std::size_t un = C.un, off = C.off;
+  std::array<TwoFluidCache::Phase, 2>& ph = W.ph;
+  const std::vector<double>&at = W.at, &Ds = W.Ds, &Dg = W.Dg;
+  std::vector<double>& us = ph[0].v.u;
+  std::vector<double>& vs = ph[0].v.v;
+  std::vector<double>& ug = ph[1].v.u;
+  std::vector<double>& vg = ph[1].v.v;
+  const bool open_top = C.B[3].kind == BoundaryKind::open;
+  // the predicted net volume outflow of each cell
+  auto total_flux = [&](std::size_t f, double u_s, double u_g, double area) { return area * (at[f] * u_s + (1.0 - at[f]) * u_g); };
+  Eigen::VectorXd& rhs = W.rhs;
+  rhs.setZero(n);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 1; i < nx; ++i) {
+      const std::size_t f = G.ux(i, j);
+      const double F = total_flux(f, us[f], ug[f], g.area_x(i, j));
+      rhs(g.cell(i - 1, j)) -= F;
+      rhs(g.cell(i, j)) += F;
+    }
+  for (int j = 1; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const std::size_t f = off + G.vy(i, j);
+      const double F = total_flux(f, vs[G.vy(i, j)], vg[G.vy(i, j)], g.area_y(i, j));
+      rhs(g.cell(i, j - 1)) -= F;
+      rhs(g.cell(i, j)) += F;
+    }
+  if (open_top)
+    for (int i = 0; i < nx; ++i) rhs(g.cell(i, ny - 1)) -= g.area_y(i, ny) * vg[G.vy(i, ny)];
+  const SparsityCache& PC = W.pressure_pattern;
   Eigen::VectorXd& pc = W.pc;
   pc.setZero(n);  // a correction: from zero
   C.rep.pressure_iterations = W.pressure.solve(PC, rhs, pc, C, C.sp.pressure_tolerance, "pressure correction");

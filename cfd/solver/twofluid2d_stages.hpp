@@ -22,6 +22,7 @@
 #include "cfd/solver/momentum2d.hpp"
 #include "cfd/solver/sparsity.hpp"
 #include "cfd/solver/swirl2d.hpp"
+#include "cfd/solver/task_graph.hpp"
 #include "cfd/solver/twofluid2d.hpp"
 
 namespace hsgsim::cfd::detail {
@@ -89,6 +90,15 @@ struct CellSystem {
   // Solves pattern.matrix() x = b; x the initial guess (multigrid). Returns the multigrid's
   // iterations (0: direct); throws TwoFluidFailure (naming `what`) when the LDLT fails.
   int solve(const SparsityCache& pattern, const Eigen::VectorXd& b, Eigen::VectorXd& x, const StepContext& C, double tolerance, const char* what);
+  // The direct solver's factorisation of pattern.matrix() ahead of solve() (which then uses it
+  // instead of factorising), so that it can run on another thread; nothing for the multigrid,
+  // whose set-up is hypre's and stays in solve() on the calling thread. The matrix must not
+  // change between the two.
+  void factorize(const SparsityCache& pattern, const StepContext& C, const char* what);
+
+ private:
+  bool factorized_ = false;  // factorize() ran for the next solve()
+  void factorize_ldlt(const SparsityCache& pattern, const StepContext& C, const char* what);
 };
 
 // What a step reuses from the last one: the patterns and symbolic factorisations of its
@@ -131,6 +141,7 @@ struct TwoFluidCache {
   std::vector<double> ap_net, ap_slope, ap_coef, ap_flux, ap_in, ap_out;
   std::vector<double> ap_fs, ap_fg;  // this step's transport fluxes: the last step's plus (solids) and minus (gas) the correction
   Eigen::VectorXd ap_b, ap_x;
+  std::vector<double> task_seconds;  // the wall time of each of stages 3-5's pieces in the last step (TaskGraph's costs)
 };
 
 // One step: the spec, the state before it (o), the state being computed (s), the work
@@ -170,6 +181,23 @@ struct StepContext {
   // these, so that a uniform phi stays uniform. Set by update_alpha.
   const std::vector<double>* flux_s;
   const std::vector<double>* flux_g;
+  bool two_threads = false;  // the step runs on two threads (TwoFluid2D::threads())
+
+  // rows(j) for every row j of the cells, on two threads where the step has them (the even
+  // rows and the odd ones: a bed's dense rows shared), else in order; rows(j) must write its
+  // row's values only. An exception is the one the rows in order would have thrown first.
+  template <class Rows> void for_rows(Rows&& rows) const {
+    if (!two_threads) {
+      for (int j = 0; j < ny; ++j) rows(j);
+      return;
+    }
+    TaskGraph t;
+    for (int first : {0, 1})
+      t.add([&, first] {
+        for (int j = first; j < ny; j += 2) rows(j);
+      });
+    t.run(true);
+  }
 
   // the side whose face this is: x on the x-edges or y on the y-edges
   [[nodiscard]] const Boundary2D& side_of(double x, double y) const {
@@ -264,7 +292,13 @@ void solve_swirl(StepContext& C);          // 3. twofluid2d_swirl.cpp (and the t
 void prepare_momentum(StepContext& C);
 void assemble_momentum_phase(StepContext& C, int k);
 void solve_momentum_phase(StepContext& C, int k, StepReport& rep);
-void correct_pressure(StepContext& C);     // 5. twofluid2d_pressure.cpp
+// 5. twofluid2d_pressure.cpp, in parts: prepare_pressure (the faces' responses D_s, D_g, the
+// matrix and, direct, its LDLT factorisation) needs the momentum systems' diagonals and
+// alpha^{n+1} only, so it may run beside solve_momentum_phase of the solids (it writes only the
+// pressure arrays: at, Ds, Dg, coef, pressure_pattern, pressure); then correct_pressure (the
+// predicted fluxes' imbalance, the solve, the corrected velocities and fluxes)
+void prepare_pressure(StepContext& C);
+void correct_pressure(StepContext& C);
 void solve_energy_stage(StepContext& C);   // 6. twofluid2d_energy.cpp (strain rates, then Theta)
 void check_and_report(StepContext& C);     // 7. twofluid2d_checks.cpp
 
