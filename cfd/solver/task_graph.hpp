@@ -13,8 +13,8 @@
 //! ran them, nor on the thread count. A task that throws leaves the tasks that depend on it
 //! (directly or not) unrun; run() rethrows, after all others have finished, the exception of
 //! the earliest task (in the order added) that threw, the one that running them in that order
-//! on one thread would have thrown. On one thread (or without OpenMP) they run in that order and
-//! the first exception ends the run.
+//! on one thread would have thrown. On one thread (`two` false, OpenMP giving one, or no OpenMP)
+//! they run in that order and the first exception ends the run.
 
 #include <algorithm>
 #include <atomic>
@@ -78,8 +78,16 @@ class TaskGraph {
     for (std::size_t k = 0; k < n; ++k) order_[k] = k;
     std::stable_sort(order_.begin(), order_.end(), [&](std::size_t a, std::size_t b) { return level[a] > level[b]; });
 #ifdef _OPENMP
+    bool alone = false;  // OpenMP gave one thread (a nested region, a thread limit): in order
 #pragma omp parallel num_threads(2)
-    work_through(state, error, omp_get_thread_num() == 0);
+    {
+      if (omp_get_num_threads() == 1) alone = true;
+      else work_through(state, error, omp_get_thread_num() == 0);
+    }
+    if (alone) {
+      for (std::size_t k = 0; k < n; ++k) timed(k);  // the first exception ends it
+      return;
+    }
 #endif
     // the threads are joined: every task is done or failed
     for (std::size_t k = 0; k < n; ++k)

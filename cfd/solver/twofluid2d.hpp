@@ -22,8 +22,10 @@
 //!     explicit convection, the solids pressure gradient and the gas pressure of the last step.
 //!  5. pressure correction (twofluid2d_pressure.cpp) from the mixture volume balance, sum over faces of
 //!     (F_s + F_g) = 0, with partial elimination of the drag (the 2 x 2 face systems of
-//!     Spalding's PEA give each phase's response to the pressure correction); one symmetric
-//!     sparse solve; velocities and fluxes corrected.
+//!     Spalding's PEA give each phase's response to the pressure correction), the mixture
+//!     flux's solids face fraction upwind of the last step's solids velocity (so the matrix
+//!     needs only the predictor's diagonals: built and factorised beside its solve); one
+//!     symmetric sparse solve; velocities and fluxes corrected.
 //!  6. Theta (twofluid2d_energy.cpp), after the strain rates: transport (implicit, upwind convection, conduction, production by the kinetic
 //!     and collisional stresses, -p div u, collisional dissipation and the drag's -3 K Theta,
 //!     Johnson-Jackson wall flux) as an M-matrix with a positive right side, so Theta > 0
@@ -140,10 +142,11 @@ struct TwoFluidSpec {
   //! (where it stops at a bound the measured torque is out of reach: StepReport::slip_saturated)
   double slip_response = 0.05;  //!< [s]
   //! Threads of a step: 0 as many as OpenMP allows (OMP_NUM_THREADS; the cores), 1 one; more
-  //! than 2 count as 2. A step has work for two: the swirl's solve beside the in-plane
-  //! momentum's assembly, and the solids' momentum solve beside the gas' (not with
-  //! velocity_solver = amg, whose hypre calls stay on the calling thread). Each thread writes its own arrays and the work is the same as in turn,
-  //! so the answers do not depend on the threads, bit for bit (tested).
+  //! than 2 count as 2. A step has work for two: stages 3-5's pieces as a task graph (the
+  //! swirl's solve, each phase's momentum assembly and solve, the pressure matrix and its
+  //! factorisation; hypre's calls stay on the calling thread) and the closures' cell loop.
+  //! Each piece writes its own arrays and the work is the same as in turn, so the answers do
+  //! not depend on the threads, bit for bit (tested).
   int threads = 0;
 
   //! Throws std::invalid_argument naming the quantity, its value and the allowed range.

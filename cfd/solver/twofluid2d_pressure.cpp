@@ -54,6 +54,7 @@ void CellSystem::factorize_ldlt(const SparsityCache& pattern, const StepContext&
 }
 
 void CellSystem::factorize(const SparsityCache& pattern, const StepContext& C, const char* what) {
+  factorized_ = false;  // (until this factorisation succeeds)
   if (C.sp.pressure_solver == PressureSolver::multigrid) return;
   factorize_ldlt(pattern, C, what);
   factorized_ = true;

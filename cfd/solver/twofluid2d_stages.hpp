@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cstddef>
+#include <exception>
 #include <memory>
 #include <vector>
 
@@ -185,18 +186,30 @@ struct StepContext {
 
   // rows(j) for every row j of the cells, on two threads where the step has them (the even
   // rows and the odd ones: a bed's dense rows shared), else in order; rows(j) must write its
-  // row's values only. An exception is the one the rows in order would have thrown first.
+  // row's values only. An exception is the one the rows in order would have thrown first
+  // (that of the lowest row that threw: each half stops at its first).
   template <class Rows> void for_rows(Rows&& rows) const {
     if (!two_threads) {
       for (int j = 0; j < ny; ++j) rows(j);
       return;
     }
+    std::array<std::exception_ptr, 2> error;
+    std::array<int, 2> failed{ny, ny};
     TaskGraph t;
     for (int first : {0, 1})
       t.add([&, first] {
-        for (int j = first; j < ny; j += 2) rows(j);
+        for (int j = first; j < ny; j += 2) {
+          try {
+            rows(j);
+          } catch (...) {
+            error[static_cast<std::size_t>(first)] = std::current_exception();
+            failed[static_cast<std::size_t>(first)] = j;
+            return;
+          }
+        }
       });
     t.run(true);
+    if (error[0] || error[1]) std::rethrow_exception(error[failed[0] < failed[1] ? 0 : 1]);
   }
 
   // the side whose face this is: x on the x-edges or y on the y-edges
@@ -294,9 +307,9 @@ void assemble_momentum_phase(StepContext& C, int k);
 void solve_momentum_phase(StepContext& C, int k, StepReport& rep);
 // 5. twofluid2d_pressure.cpp, in parts: prepare_pressure (the faces' responses D_s, D_g, the
 // matrix and, direct, its LDLT factorisation) needs the momentum systems' diagonals and
-// alpha^{n+1} only, so it may run beside solve_momentum_phase of the solids (it writes only the
-// pressure arrays: at, Ds, Dg, coef, pressure_pattern, pressure); then correct_pressure (the
-// predicted fluxes' imbalance, the solve, the corrected velocities and fluxes)
+// alpha^{n+1} only, so it may run beside the swirl's and the momentum solves (it writes only
+// the pressure arrays: at, Ds, Dg, coef, pressure_pattern, pressure); then correct_pressure
+// (the predicted fluxes' imbalance, the solve, the corrected velocities and fluxes)
 void prepare_pressure(StepContext& C);
 void correct_pressure(StepContext& C);
 void solve_energy_stage(StepContext& C);   // 6. twofluid2d_energy.cpp (strain rates, then Theta)

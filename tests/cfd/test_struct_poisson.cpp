@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/SparseCholesky>
@@ -479,13 +481,17 @@ struct CoarseDisc {
 };
 }  // namespace
 
-class TwoThreads : public ::testing::TestWithParam<LinearSolver::Method> {};
+// (velocity solver, pressure solver): the LDLT's factorisation on the second thread while hypre
+// solves the swirl on the first (pfmg + direct), the multigrid pressure with ILU elsewhere
+class TwoThreads : public ::testing::TestWithParam<std::pair<LinearSolver::Method, PressureSolver>> {};
 TEST_P(TwoThreads, GiveTheAnswersOfOneBitForBit) {
-  if (GetParam() != LinearSolver::Method::ilu && !StructBlockPreconditioner::available()) GTEST_SKIP() << "no hypre in this build";
+  const auto [velocity, pressure] = GetParam();
+  if ((velocity != LinearSolver::Method::ilu || pressure == PressureSolver::multigrid) && !StructBlockPreconditioner::available())
+    GTEST_SKIP() << "no hypre in this build";
   CoarseDisc disc;
   DiscImpellerSetup& s = disc.s;
-  s.flow.velocity_solver = GetParam();
-  s.flow.pressure_solver = GetParam() == LinearSolver::Method::ilu ? PressureSolver::direct : PressureSolver::multigrid;
+  s.flow.velocity_solver = velocity;
+  s.flow.pressure_solver = pressure;
   s.flow.threads = 1;
   TwoFluid2D one(s.flow, s.initial);
   s.flow.threads = 2;
@@ -515,9 +521,16 @@ TEST_P(TwoThreads, GiveTheAnswersOfOneBitForBit) {
   EXPECT_EQ(x.vg, y.vg);
   EXPECT_EQ(x.p, y.p);
 }
-INSTANTIATE_TEST_SUITE_P(VelocitySolver, TwoThreads, ::testing::Values(LinearSolver::Method::ilu, LinearSolver::Method::pfmg, LinearSolver::Method::amg),
+INSTANTIATE_TEST_SUITE_P(Solvers, TwoThreads,
+                         ::testing::Values(std::pair{LinearSolver::Method::ilu, PressureSolver::direct},
+                                           std::pair{LinearSolver::Method::pfmg, PressureSolver::multigrid},
+                                           std::pair{LinearSolver::Method::amg, PressureSolver::multigrid},
+                                           std::pair{LinearSolver::Method::pfmg, PressureSolver::direct},
+                                           std::pair{LinearSolver::Method::ilu, PressureSolver::multigrid}),
                          [](const auto& i) {
-                           return i.param == LinearSolver::Method::ilu ? "ilu" : i.param == LinearSolver::Method::pfmg ? "pfmg" : "amg";
+                           const LinearSolver::Method v = i.param.first;
+                           return std::string(v == LinearSolver::Method::ilu ? "ilu" : v == LinearSolver::Method::pfmg ? "pfmg" : "amg") +
+                                  (i.param.second == PressureSolver::direct ? "_direct" : "_multigrid");
                          });
 
 // The multigrid pressure sets its hierarchy up for every solve, as the block PFMG does, so a

@@ -23,6 +23,24 @@ void busy(double seconds) {  // a task that takes time (a sleep could let one th
   while (std::chrono::steady_clock::now() < end) {
   }
 }
+// the threads OpenMP gives a region that asks for two (1 under a thread limit or OMP_DYNAMIC)
+int team_of_two() {
+  int team = 1;
+#ifdef _OPENMP
+#pragma omp parallel num_threads(2)
+  {
+#pragma omp single
+    team = omp_get_num_threads();
+  }
+#endif
+  return team;
+}
+// waits (up to 10 s: a loaded machine may start the second thread late) for `flag`
+bool wait_for(const std::atomic<bool>& flag) {
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (!flag && std::chrono::steady_clock::now() < give_up) std::this_thread::yield();
+  return flag;
+}
 }  // namespace
 
 // the shape of a two-fluid step: a, b, c independent; d after b, c; e after a, b; f after a, c.
@@ -61,11 +79,7 @@ TEST(TaskGraph, RunsEachTaskOnceAfterItsDependencies) {
 // shared: the first (caller-only) task waits for the second, so that only the other thread can
 // run the second (a wait of up to 10 s: a loaded machine may start that thread late)
 TEST(TaskGraph, CallerOnlyTasksStayOnTheCallingThreadAndTwoThreadsShareTheRest) {
-#ifdef _OPENMP
-  if (omp_get_thread_limit() < 2) GTEST_SKIP() << "OpenMP's thread limit is 1";
-#else
-  GTEST_SKIP() << "a build without OpenMP: one thread";
-#endif
+  if (team_of_two() < 2) GTEST_SKIP() << "OpenMP gives one thread here (or there is no OpenMP)";
   const std::thread::id caller = std::this_thread::get_id();
   for (int rep = 0; rep < 5; ++rep) {
     std::vector<std::thread::id> on(6);
@@ -75,9 +89,7 @@ TEST(TaskGraph, CallerOnlyTasksStayOnTheCallingThreadAndTwoThreadsShareTheRest) 
     g.add(
         [&] {
           on[0] = std::this_thread::get_id();
-          const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-          while (!second_started && std::chrono::steady_clock::now() < give_up) std::this_thread::yield();
-          saw_second = second_started;
+          saw_second = wait_for(second_started);
         },
         {}, true);
     g.add([&] {
@@ -128,6 +140,43 @@ TEST(TaskGraph, RethrowsTheEarliestFailureAndSkipsItsDependents) {
     EXPECT_EQ(ran[4], 0);  // after d (not run)
     if (!two) EXPECT_EQ(ran[1], 0);  // in order, a's failure ends the run
   }
+}
+
+// with costs, a free thread takes the ready task with the longest chain after it: while the
+// caller is held in a caller-only task, the other thread runs c (its chain 10 + 1) before b (5)
+// though b was added first; without costs, in the order added; the order on one thread is
+// always the order added
+TEST(TaskGraph, AFreeThreadTakesTheLongestChainFirst) {
+  if (team_of_two() < 2) GTEST_SKIP() << "OpenMP gives one thread here (or there is no OpenMP)";
+  for (bool with_costs : {true, false}) {
+    std::vector<char> order;
+    std::atomic<bool> both{false};
+    std::atomic<int> done{0};
+    bool saw = false;
+    TaskGraph g;
+    g.add([&] { saw = wait_for(both); }, {}, true);  // a: holds the caller
+    auto log = [&](char name) {
+      return [&, name] {
+        order.push_back(name);  // only the second thread runs b, c, d (the caller is held)
+        if (++done == 3) both = true;
+      };
+    };
+    const int b = g.add(log('b'));
+    const int c = g.add(log('c'));
+    g.add(log('d'), {c});
+    (void)b;
+    g.run(true, with_costs ? std::vector<double>{100.0, 5.0, 10.0, 1.0} : std::vector<double>{});
+    EXPECT_TRUE(saw);
+    const std::string got(order.begin(), order.end());
+    EXPECT_EQ(got, with_costs ? "cbd" : "bcd") << (with_costs ? "with costs" : "without");
+  }
+  TaskGraph g;
+  std::string order;
+  for (char name : {'x', 'y', 'z'}) g.add([&, name] { order += name; });
+  g.run(false, {1.0, 2.0, 3.0});
+  EXPECT_EQ(order, "xyz");
+  EXPECT_THROW(g.run(true, {1.0}), std::invalid_argument);  // one cost per task
+  EXPECT_EQ(g.seconds().size(), 3U);
 }
 
 TEST(TaskGraph, RefusesADependencyOnALaterTask) {
