@@ -71,7 +71,7 @@ ContinuumSummary continuum_summary(const FlowField& f, double length) {
   for (std::size_t i = 0; i < r.cells; ++i) {
     const double s = a[i] * f.cell_volume[i];
     solids += s;
-    r.max_mean_free_path = std::max(r.max_mean_free_path, lambda[i]);
+    if (a[i] >= kMonitorSolids) r.max_mean_free_path = std::max(r.max_mean_free_path, lambda[i]);
     if (lambda[i] > kKnudsenLimit * length) ++r.rarefied_cells, r.rarefied_solids += s;
     if (ill != f.scalars.end() && ill->second[i] > 0.0) ++r.ill_posed_cells, r.ill_posed_solids += s;
   }
@@ -80,9 +80,10 @@ ContinuumSummary continuum_summary(const FlowField& f, double length) {
 }
 
 std::string ContinuumSummary::text() const {
+  const std::string largest = max_mean_free_path > 0.0 ? fmt::format("{:.3g} m", max_mean_free_path) : std::string("none");
   std::string t = fmt::format("{} of {} cells ({:.3g} % of the solids) have a mean free path over {:g} of L = {:.4g} m (Kn > {:g}; "
-                              "the largest: {:.3g} m): kinetic theory needs Kn << 1 there",
-                              rarefied_cells, cells, 100.0 * rarefied_solids, kKnudsenLimit, length, kKnudsenLimit, max_mean_free_path);
+                              "the largest where alpha_s >= {:g}: {}): kinetic theory needs Kn << 1 there",
+                              rarefied_cells, cells, 100.0 * rarefied_solids, kKnudsenLimit, length, kKnudsenLimit, kMonitorSolids, largest);
   if (ill_posed_cells > 0)
     t += fmt::format("; {} cells ({:.3g} % of the solids) where mu(I) carries the stress lie outside its well-posed range of I", ill_posed_cells,
                      100.0 * ill_posed_solids);

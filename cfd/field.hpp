@@ -55,11 +55,15 @@ struct FlowField {
 //! well-posed window of Barker et al. 2015). Chapman-Enskog kinetic theory needs Kn << 1:
 //! Kn > kKnudsenLimit is reported. Adds the fields and the attribute `continuum_monitor`.
 constexpr double kKnudsenLimit = 0.1;
+//! The summary's largest mean free path is that of the cells with alpha_s >= this: an empty
+//! cell's lambda (up to 1e300 m: no collisions) says nothing about the solids.
+constexpr double kMonitorSolids = 1e-3;
 void add_continuum_monitor(FlowField& f, const Closures& cl, double length);
 struct ContinuumSummary {
   std::size_t cells = 0, rarefied_cells = 0, ill_posed_cells = 0;
   double rarefied_solids = 0.0, ill_posed_solids = 0.0;  //!< solids-volume fractions [-]
-  double length = 0.0, max_mean_free_path = 0.0;         //!< [m]
+  double length = 0.0;                                   //!< [m]
+  double max_mean_free_path = 0.0;                       //!< [m], over the cells with alpha_s >= kMonitorSolids (0: none)
   [[nodiscard]] std::string text() const;                //!< one line for the run summary
 };
 //! From the monitor's fields of `f` (add_continuum_monitor).

@@ -364,6 +364,18 @@ TEST(ContinuumMonitor, MeanFreePathAndKnudsenPerCell) {
   EXPECT_EQ(m.ill_posed_cells, 0u);  // kinetic rheology: no mu(I) cells
   EXPECT_EQ(f.scalars.count("mu_i_ill_posed"), 0u);
   EXPECT_NE(f.attributes.at("continuum_monitor").find(fmt::format("{} of 40 cells", rarefied)), std::string::npos);
+  double largest = 0.0;
+  for (std::size_t i = 0; i < f.cells(); ++i) largest = std::max(largest, lam[i]);
+  EXPECT_EQ(m.max_mean_free_path, largest);  // every cell holds solids here
+  // an empty cell (lambda 1e300 m: no collisions) is not the summary's largest mean free path
+  FlowField e = f;
+  e.scalars.at("alpha_s")[0] = 0.0;
+  e.scalars.at("mean_free_path")[0] = 1e300;
+  double rest = 0.0;
+  for (std::size_t i = 1; i < e.cells(); ++i) rest = std::max(rest, lam[i]);
+  const ContinuumSummary me = continuum_summary(e, gap);
+  EXPECT_EQ(me.max_mean_free_path, rest);
+  EXPECT_NE(me.text().find(fmt::format("alpha_s >= {:g}: {:.3g} m", kMonitorSolids, rest)), std::string::npos) << me.text();
 }
 
 // The mu(I) + kinetic blend in alpha (RheologyParams::blend_in_alpha): the stress stays
