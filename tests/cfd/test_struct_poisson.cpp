@@ -245,15 +245,18 @@ namespace {
 // do), run with the default ILU solvers and, beside it, with `method` for the velocity and
 // energy systems: the solids volume's drift and the fallbacks of the latter, and the largest
 // differences between the two (swirl and Theta relative to their largest values).
+// `rows`: the grid's rows (16; 2 is the thinnest, a 2D Couette cell's cells_z = 2: the v faces'
+// block then has one row)
 struct BesideIlu {
   Closures cl = test::glass_beads();
-  Grid2D g{Geometry2D::axisymmetric, graded_edges(0.01, 0.03, 8), graded_edges(0.0, 0.04, 16)};
+  Grid2D g;
   TwoFluidSpec sp;
   std::vector<double> a;
   std::unique_ptr<TwoFluid2D> ilu, other;
   double drift = 0.0, dw = 0.0, da = 0.0, dtheta = 0.0;
   int fallbacks = 0;
-  BesideIlu(LinearSolver::Method method, int steps) : a(static_cast<std::size_t>(g.cells()), 0.0) {
+  BesideIlu(LinearSolver::Method method, int steps, int rows = 16)
+      : g(Geometry2D::axisymmetric, graded_edges(0.01, 0.03, 8), graded_edges(0.0, 0.04, rows)), a(static_cast<std::size_t>(g.cells()), 0.0) {
     sp.grid = &g;
     sp.closures = &cl;
     sp.boundary[0].angular_speed = 20.0;
@@ -469,10 +472,26 @@ TEST(PfmgBlocks, TwoFluidFlowEqualsTheIluSolversFlowAndRestartsBitForBit) {
   EXPECT_EQ(again.state().theta, mg.state().theta);
 }
 
-// A step's two threads (TwoFluidSpec::threads = 2: the swirl's solve beside the in-plane
-// momentum's assembly, the solids' momentum solve beside the gas') do the work of one thread
-// in another order only: with each velocity solver (hypre's on the calling thread), the disc
-// impeller's steps, reports and state bit for bit those of one thread.
+// The thinnest grid, two rows (a transient 2D Couette cell with cells_z = 2 takes pfmg from
+// 8192 cells under "auto"): the v faces' block has one row, legal for PFMG; the flow is the
+// ILU solvers' to their tolerance, without a fallback.
+TEST(PfmgBlocks, TwoRowGridEqualsTheIluSolversFlow) {
+  if (!StructBlockPreconditioner::available()) GTEST_SKIP() << "no hypre in this build";
+  const BesideIlu r(LinearSolver::Method::pfmg, 100, 2);
+  std::printf("PFMG blocks on two rows against ILU after %.4g s: swirl %.3g of its largest, alpha %.3g, Theta %.3g of its largest\n",
+              r.other->state().time, r.dw, r.da, r.dtheta);
+  EXPECT_LT(r.drift, 1e-12);
+  EXPECT_EQ(r.fallbacks, 0);
+  EXPECT_LT(r.dw, 2e-5);
+  EXPECT_LT(r.da, 1e-5);
+  EXPECT_LT(r.dtheta, 1e-4);
+  EXPECT_GT(*std::max_element(r.other->state().ws.begin(), r.other->state().ws.end()), 0.01);  // the wall drives a swirl (m/s)
+}
+
+// A step's two threads (TwoFluidSpec::threads = 2: stages 3-5 as a task graph, the closures'
+// rows shared) do the work of one thread in another order only: with each velocity solver
+// (hypre's on the calling thread), the disc impeller's steps, reports and state bit for bit
+// those of one thread.
 namespace {
 // the 800 rpm disc impeller of 1.3 mm beads on a 10 x 20 mesh (coarse_disc.hpp)
 struct CoarseDisc {
