@@ -7,19 +7,15 @@ rows: scene, size, set, threads, cells, the medians of A and B, B / A, B's min a
 Sets as in bench/scaling.py (0 direct + ilu, 5 multigrid + pfmg, ...).
 Usage: bench/compare_builds.py BENCH_CFD_A BENCH_CFD_B [REPS] [SCENE] [SIZES] [SETS] [THREADS]
   (e.g. /tmp/base/build/release/bench/bench_cfd build/release/bench/bench_cfd 3 DiscImpellerStep 16,32,64,128 0,5 2)"""
-import json
-import os
 import statistics
-import subprocess
 import sys
 
+from scaling import one  # (this folder): one benchmark process, its fields
 
-def one(bench, scene, size, solver, threads):
-    out = subprocess.run([bench, f"--benchmark_filter=^BM_{scene}/{size}/{solver}(/real_time)?$", "--benchmark_format=json", "--benchmark_min_time=2"],
-                         check=True, capture_output=True, text=True, env=dict(os.environ, OMP_NUM_THREADS=str(threads))).stdout
-    b = json.loads(out)["benchmarks"][0]
-    scale = {"ns": 1e-3, "us": 1.0, "ms": 1e3, "s": 1e6}[b["time_unit"]]
-    return b["real_time"] * scale / b["cells"], int(b["cells"])
+
+def wall_us_per_cell(bench, scene, size, solver, threads):
+    r = one(bench, scene, size, solver, threads)
+    return r["real_time"] * 1e3 / r["cells"], int(r["cells"])  # (the step benchmarks' unit: ms)
 
 
 def main(a, b, reps="3", scene="DiscImpellerStep", sizes="16,32,64,128", sets="0,5", threads="2"):
@@ -29,7 +25,7 @@ def main(a, b, reps="3", scene="DiscImpellerStep", sizes="16,32,64,128", sets="0
             runs = {"a": [], "b": []}
             for _ in range(int(reps)):
                 for name, bench in (("a", a), ("b", b)):
-                    us, cells = one(bench, scene, size, solver, threads)
+                    us, cells = wall_us_per_cell(bench, scene, size, solver, threads)
                     runs[name].append(us)
             ma, mb = statistics.median(runs["a"]), statistics.median(runs["b"])
             print(f"{scene},{size},{solver},{threads},{cells},{ma:.3f},{mb:.3f},{mb / ma:.3f},{min(runs['b']):.3f},{max(runs['b']):.3f}", flush=True)

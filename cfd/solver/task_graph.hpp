@@ -57,38 +57,34 @@ class TaskGraph {
     std::vector<std::atomic<int>> state(n);  // kPending, kRunning, kDone, kFailed (threw, or a dependency did)
     for (auto& s : state) s.store(kPending, std::memory_order_relaxed);
     std::vector<std::exception_ptr> error(n);
-    bool parallel = false;
+    bool in_order = true;  // one thread: `two` false, one task, no OpenMP, or OpenMP gave one
 #ifdef _OPENMP
-    parallel = two && n > 1;
+    if (two && n > 1) {
+      // the order a free thread looks at the tasks: by bottom level (dependents come later in
+      // the order added, so one pass from the end), ties in the order added
+      std::vector<double> level(n, 0.0);
+      for (std::size_t k = n; k-- > 0;) {
+        level[k] += cost.empty() ? 0.0 : cost[k];
+        for (int d : tasks_[k].after) level[static_cast<std::size_t>(d)] = std::max(level[static_cast<std::size_t>(d)], level[k]);
+      }
+      std::vector<std::size_t> order(n);
+      for (std::size_t k = 0; k < n; ++k) order[k] = k;
+      std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return level[a] > level[b]; });
+#pragma omp parallel num_threads(2)
+      {
+        if (omp_get_num_threads() > 1) {
+          if (omp_get_thread_num() == 0) in_order = false;  // (read after the region's barrier)
+          work_through(order, state, error, omp_get_thread_num() == 0);
+        }
+      }
+    }
 #else
     (void)two;
 #endif
-    if (!parallel) {
+    if (in_order) {
       for (std::size_t k = 0; k < n; ++k) timed(k);  // the first exception ends it
       return;
     }
-    // the order a free thread looks at the tasks: by bottom level (dependents come later in the
-    // order added, so one pass from the end), ties in the order added
-    order_.resize(n);
-    std::vector<double> level(n, 0.0);
-    for (std::size_t k = n; k-- > 0;) {
-      level[k] += cost.empty() ? 0.0 : cost[k];
-      for (int d : tasks_[k].after) level[static_cast<std::size_t>(d)] = std::max(level[static_cast<std::size_t>(d)], level[k]);
-    }
-    for (std::size_t k = 0; k < n; ++k) order_[k] = k;
-    std::stable_sort(order_.begin(), order_.end(), [&](std::size_t a, std::size_t b) { return level[a] > level[b]; });
-#ifdef _OPENMP
-    bool alone = false;  // OpenMP gave one thread (a nested region, a thread limit): in order
-#pragma omp parallel num_threads(2)
-    {
-      if (omp_get_num_threads() == 1) alone = true;
-      else work_through(state, error, omp_get_thread_num() == 0);
-    }
-    if (alone) {
-      for (std::size_t k = 0; k < n; ++k) timed(k);  // the first exception ends it
-      return;
-    }
-#endif
     // the threads are joined: every task is done or failed
     for (std::size_t k = 0; k < n; ++k)
       if (error[k]) std::rethrow_exception(error[k]);
@@ -102,7 +98,6 @@ class TaskGraph {
     bool caller_only;
   };
   std::vector<Task> tasks_;
-  std::vector<std::size_t> order_;
   std::vector<double> seconds_;
 
   void timed(std::size_t k) {
@@ -111,15 +106,16 @@ class TaskGraph {
     seconds_[k] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
 
-  // One thread's loop: claim the first ready task this thread may run, run it, until none is
-  // left for it. A pending task whose dependency failed fails unrun.
-  void work_through(std::vector<std::atomic<int>>& state, std::vector<std::exception_ptr>& error, bool caller) {
+  // One thread's loop: claim the first ready task (in `order`) this thread may run, run it,
+  // until none is left for it. A pending task whose dependency failed fails unrun.
+  void work_through(const std::vector<std::size_t>& order, std::vector<std::atomic<int>>& state, std::vector<std::exception_ptr>& error,
+                    bool caller) {
     const std::size_t n = tasks_.size();
     for (;;) {
-      bool left = false;  // a task this thread may run is pending (not ready yet) or running elsewhere
+      bool left = false;  // a task this thread may run is pending, its dependencies not yet done
       bool ran = false;
       for (std::size_t q = 0; q < n && !ran; ++q) {
-        const std::size_t k = order_[q];
+        const std::size_t k = order[q];
         const Task& t = tasks_[k];
         if (t.caller_only && !caller) continue;
         if (state[k].load(std::memory_order_acquire) != kPending) continue;
