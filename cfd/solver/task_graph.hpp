@@ -17,6 +17,7 @@
 //! they run in that order and the first exception ends the run.
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cstddef>
@@ -151,5 +152,33 @@ class TaskGraph {
     }
   }
 };
+
+//! rows(j) for j = 0 .. rows_count - 1, on two threads when `two` (the even rows and the odd
+//! ones, as two tasks of a TaskGraph), else in order; rows(j) must write its row's values only.
+//! An exception is the one the rows in order would have thrown first (that of the lowest row
+//! that threw: each half stops at its first).
+template <class Rows> void for_rows(bool two, int rows_count, Rows&& rows) {
+  if (!two) {
+    for (int j = 0; j < rows_count; ++j) rows(j);
+    return;
+  }
+  std::array<std::exception_ptr, 2> error;
+  std::array<int, 2> failed{rows_count, rows_count};
+  TaskGraph t;
+  for (int first : {0, 1})
+    t.add([&, first] {
+      for (int j = first; j < rows_count; j += 2) {
+        try {
+          rows(j);
+        } catch (...) {
+          error[static_cast<std::size_t>(first)] = std::current_exception();
+          failed[static_cast<std::size_t>(first)] = j;
+          return;
+        }
+      }
+    });
+  t.run(true);
+  if (error[0] || error[1]) std::rethrow_exception(error[failed[0] < failed[1] ? 0 : 1]);
+}
 
 }  // namespace hsgsim::cfd

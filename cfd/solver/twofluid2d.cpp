@@ -41,6 +41,7 @@ void TwoFluidSpec::validate() const {
   range("alpha_floor", alpha_floor, 0.0, 1e-2);
   range("packing_band", packing_band, 0.0, 0.1);
   range("pressure_tolerance", pressure_tolerance, 0.0, 1e-3);
+  range("linear_tolerance", linear_tolerance, 0.0, 1e-3);
   if (threads < 0) throw std::invalid_argument(fmt::format("two-fluid solver: threads = {}; allowed: 0 (OpenMP's default) or more", threads));
   if (velocity_solver == LinearSolver::Method::amg && !AmgSolver::available())
     throw std::invalid_argument("two-fluid solver: the algebraic multigrid needs hypre (libhypre-dev) at build time; this build has none; allowed: ilu");
@@ -170,18 +171,28 @@ double TwoFluid2D::choose_step(double t_stop, std::string& limit, int& cell) con
   double dt = spec_.dt_max;
   limit = "dt_max";
   cell = -1;
-  int here = -1;  // the cell being looked at (-1: none)
-  auto take = [&](double v, const char* why) {
-    if (v < dt) {
-      dt = v;
-      limit = why;
-      cell = here;
-    }
+  if (s_.dt > 0.0 && spec_.dt_growth * s_.dt < dt) {
+    dt = spec_.dt_growth * s_.dt;
+    limit = "growth";
+  } else if (s_.dt <= 0.0 && spec_.dt_initial < dt) {
+    dt = spec_.dt_initial;
+    limit = "dt_initial";
+  }
+  // each row's smallest limit below dt (the first in the scan order: strictly smaller wins),
+  // the rows on two threads; then the rows in order, so that the answer is the scan's
+  struct Limit {
+    double dt;
+    const char* why = nullptr;  // none below dt
+    int cell = -1;
   };
-  if (s_.dt > 0.0) take(spec_.dt_growth * s_.dt, "growth");
-  else take(spec_.dt_initial, "dt_initial");
+  std::vector<Limit> rows(static_cast<std::size_t>(G.ny), Limit{dt});
   const std::size_t off = G.nxf();
-  for (int j = 0; j < G.ny; ++j)
+  for_rows(threads() > 1, G.ny, [&](int j) {
+    Limit& row = rows[static_cast<std::size_t>(j)];
+    int here = -1;  // the cell being looked at
+    auto take = [&](double v, const char* why) {
+      if (v < row.dt) row = Limit{v, why, here};
+    };
     for (int i = 0; i < G.nx; ++i) {
       const std::size_t c = G.c(i, j);
       here = static_cast<int>(c);
@@ -223,6 +234,13 @@ double TwoFluid2D::choose_step(double t_stop, std::string& limit, int& cell) con
         if (c2 > 0.0) take(spec_.acoustic_cfl * h / std::sqrt(c2), "acoustic");
       }
     }
+  });
+  for (const Limit& row : rows)
+    if (row.why && row.dt < dt) {
+      dt = row.dt;
+      limit = row.why;
+      cell = row.cell;
+    }
   if (t_stop - s_.time < dt) {
     dt = t_stop - s_.time;
     limit = "end";
@@ -249,6 +267,8 @@ void TwoFluid2D::advance(double dt, TwoFluidState& nx_state, StepReport& rep) co
   nx_state = s_;
   detail::StepContext C(spec_, s_, nx_state, *cache_, rep, dt);
   C.two_threads = threads() > 1;
+  for (LinearSolver* ls : {&cache_->swirl_solver, &cache_->energy_solver, &cache_->momentum_solver[0], &cache_->momentum_solver[1]})
+    ls->tolerance = spec_.linear_tolerance;
   detail::update_alpha(C);       // 1.
   detail::evaluate_closures(C);  // 2.
   detail::prepare_momentum(C);

@@ -120,6 +120,12 @@ struct TwoFluidSpec {
   //! BDF2 (variable step) for the inertia of the swirl and the in-plane momentum; alpha
   //! (explicit) and Theta (backward Euler, so that Theta > 0 stays guaranteed) stay first order.
   bool bdf2 = false;
+  //! The first guess of the swirl's and the in-plane momentum's solves: the last two steps'
+  //! values extrapolated linearly in time, x^n + (dt / dt_prev) (x^n - x^{n-1}), rather than
+  //! x^n. The same answers to the solvers' tolerance from a guess an order of dt closer, so
+  //! fewer BiCGSTAB iterations (docs/cfd.md); it keeps the last step's fields in the state
+  //! (prev_*, which the checkpoint carries). false: x^n (kept for comparison).
+  bool extrapolate_guess = true;
   //! The pressure correction's linear solver: direct (Eigen's sparse LDLT, symbolic part once) or
   //! multigrid (hypre's PFMG-preconditioned CG, cfd/solver/struct_poisson.hpp; needs a build
   //! with hypre), to a relative residual of pressure_tolerance.
@@ -129,6 +135,8 @@ struct TwoFluidSpec {
   //! (BiCGSTAB + hypre's BoomerAMG, cfd/solver/amg.hpp; needs a build with hypre), each with
   //! the sparse LU as the counted fallback.
   LinearSolver::Method velocity_solver = LinearSolver::Method::ilu;
+  //! Their relative residual |b - A x| / |b| (Theta's where it retries: 1e-4 of it).
+  double linear_tolerance = 1e-6;
   //! The solids pressure in the alpha update: explicit (the step limited by the solids-pressure
   //! wave, dt <= acoustic_cfl h / c), or implicit (the flux that moves alpha carries the
   //! change of the solids-pressure force that the change of alpha makes, linearised, one
@@ -164,7 +172,8 @@ struct TwoFluidState {
   std::vector<double> vs, vg;  //!< y-faces, nx (ny + 1), index j nx + i [m/s]
   //! Volumetric phase fluxes [m^3/s], x-faces then y-faces, for the next alpha update.
   std::vector<double> flux_s, flux_g;
-  //! BDF2: the values one step back (empty before the second step, or without BDF2).
+  //! The values one step back, for BDF2 and the extrapolated first guesses (empty before the
+  //! second step, or with neither).
   std::vector<double> prev_alpha, prev_ws, prev_wg, prev_us, prev_ug, prev_vs, prev_vg;
 };
 

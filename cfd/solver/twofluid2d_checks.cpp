@@ -1,6 +1,6 @@
 //! \file cfd/solver/twofluid2d_checks.cpp
 //! Stage 7 of TwoFluid2D::advance: the new state checked (Theta > 0 and finite, w_s, p and
-//! the fluxes finite: TwoFluidFailure naming the cell or face), the time, the BDF2 history
+//! the fluxes finite: TwoFluidFailure naming the cell or face), the time, the last step's fields (BDF2, the guesses)
 //! and the step's report (twofluid2d.hpp).
 #include "cfd/solver/twofluid2d_stages.hpp"
 
@@ -39,7 +39,7 @@ void check_and_report(StepContext& C) {
   s.time = o.time + dt;
   s.step = o.step + 1;
   s.dt = dt;
-  if (C.sp.bdf2) {
+  if (C.sp.bdf2 || C.sp.extrapolate_guess) {
     s.prev_alpha = o.alpha;
     s.prev_ws = o.ws;
     s.prev_wg = o.wg;

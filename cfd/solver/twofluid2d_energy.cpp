@@ -36,7 +36,7 @@ void solve_energy_stage(StepContext& C) {
   {
     auto cu = [&](int i, int j) { return cell_velocity(g, us, vs, i, j)[0]; };
     auto cv = [&](int i, int j) { return cell_velocity(g, us, vs, i, j)[1]; };
-    for (int j = 0; j < ny; ++j)
+    C.for_rows([&](int j) {  // (each cell's own values)
       for (int i = 0; i < nx; ++i) {
         const std::size_t c = G.c(i, j);
         const double r = g.xc(i);
@@ -57,6 +57,7 @@ void solve_energy_stage(StepContext& C) {
         prod[c] = 2.0 * L[c].mu_production() * dev + L[c].bulk_viscosity * tr * tr;
         divu[c] = tr;
       }
+    });
   }
   if (cl.algebraic_temperature()) {
     for (std::size_t c = 0; c < un; ++c) s.theta[c] = cl.equilibrium_theta(a1[c] + eps, s.shear[c]) + 1e-12;

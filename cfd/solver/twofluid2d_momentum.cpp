@@ -151,11 +151,13 @@ void solve_momentum_phase(StepContext& C, int k, StepReport& rep) {
   const RowMatrix& A = W.momentum[static_cast<std::size_t>(k)].matrix();
   const auto& u0 = gas_phase ? o.ug : o.us;
   const auto& v0 = gas_phase ? o.vg : o.vs;
+  const auto& u1 = gas_phase ? o.prev_ug : o.prev_us;
+  const auto& v1 = gas_phase ? o.prev_vg : o.prev_vs;
   P.x.resize(P.b.size());
   for (int j = 0; j < ny; ++j)
-    for (int i = 1; i < nx; ++i) P.x(j * (nx - 1) + i - 1) = u0[G.ux(i, j)];
+    for (int i = 1; i < nx; ++i) P.x(j * (nx - 1) + i - 1) = C.guess(u0, u1, G.ux(i, j));
   for (int j = 1; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) P.x((nx - 1) * ny + (j - 1) * nx + i) = v0[G.vy(i, j)];
+    for (int i = 0; i < nx; ++i) P.x((nx - 1) * ny + (j - 1) * nx + i) = C.guess(v0, v1, G.vy(i, j));
   // pfmg: the solids' u and v faces by multigrid, in turn; the gas' system (inertia and
   // drag against a tiny viscosity: one or two ILU iterations) by ILU
   std::vector<GridBlock> blocks;

@@ -190,8 +190,8 @@ void correct_pressure(StepContext& C) {
   C.rep.pressure_iterations = W.pressure.solve(PC, rhs, pc, C, C.sp.pressure_tolerance, "pressure correction");
   for (std::size_t c = 0; c < un; ++c) s.p[c] = o.p[c] + pc(static_cast<Eigen::Index>(c));
   // corrected velocities and fluxes (the total volume flux of each face is kept; the solids
-  // part is re-evaluated upwind of the corrected solids velocity)
-  for (int j = 0; j < ny; ++j)
+  // part is re-evaluated upwind of the corrected solids velocity); a row of faces each
+  C.for_rows([&](int j) {
     for (int i = 1; i < nx; ++i) {
       const std::size_t f = G.ux(i, j);
       const double Gp = (pc(g.cell(i, j)) - pc(g.cell(i - 1, j))) / (g.xc(i) - g.xc(i - 1));
@@ -201,7 +201,7 @@ void correct_pressure(StepContext& C) {
       s.flux_s[f] = face_alpha(G, a1, 0, i, j, us[f] > 0.0, amax, band) * us[f] * g.area_x(i, j);
       s.flux_g[f] = total - s.flux_s[f];
     }
-  for (int j = 1; j < ny; ++j)
+    if (j == 0) return;  // (the y-faces of row j: between cell rows j - 1 and j)
     for (int i = 0; i < nx; ++i) {
       const std::size_t fv = G.vy(i, j), f = off + fv;
       const double Gp = (pc(g.cell(i, j)) - pc(g.cell(i, j - 1))) / (g.yc(j) - g.yc(j - 1));
@@ -211,6 +211,7 @@ void correct_pressure(StepContext& C) {
       s.flux_s[f] = face_alpha(G, a1, 1, i, j, vs[fv] > 0.0, amax, band) * vs[fv] * g.area_y(i, j);
       s.flux_g[f] = total - s.flux_s[f];
     }
+  });
   if (open_top)
     for (int i = 0; i < nx; ++i) {
       const std::size_t fv = G.vy(i, ny), f = off + fv;

@@ -154,6 +154,7 @@ struct StepContext {
         off(G.nxf()), nf(G.nxf() + G.nyf()), o(before), s(after), W(work), rep(report), dt(step),
         bdf2(spec.bdf2 && !before.prev_ws.empty() && before.dt > 0.0), om(bdf2 ? dt / before.dt : 0.0),
         a0(bdf2 ? (1.0 + 2.0 * om) / (1.0 + om) : 1.0), a1c(bdf2 ? -(1.0 + om) : -1.0), a2(bdf2 ? om * om / (1.0 + om) : 0.0),
+        ex(spec.extrapolate_guess && !before.prev_ws.empty() && before.dt > 0.0 ? dt / before.dt : 0.0),
         alpha_form(cl.choice().solids_pressure_gradient == "alpha"), flux_s(&before.flux_s), flux_g(&before.flux_g) {}
 
   const TwoFluidSpec& sp;
@@ -174,6 +175,12 @@ struct StepContext {
   // BDF2 (variable step, omega = dt / dt_prev): d/dt y = (a0 y1 + a1c y0 + a2 y_prev) / dt
   const bool bdf2;
   const double om, a0, a1c, a2;
+  // the extrapolated first guesses (TwoFluidSpec::extrapolate_guess): x^n + ex (x^n - x^{n-1}),
+  // ex = dt / dt_prev; 0 without (off, or no last step's fields)
+  const double ex;
+  [[nodiscard]] double guess(const std::vector<double>& now, const std::vector<double>& prev, std::size_t i) const {
+    return ex > 0.0 ? now[i] + ex * (now[i] - prev[i]) : now[i];
+  }
   const bool alpha_form;  // solids-pressure force -(dp_s/dalpha) grad alpha
   // The volume fluxes [m^3/s] that carry alpha from n to n+1 (x-faces then y-faces): the last
   // step's, and with the implicit solids pressure the limited correction added to the solids'
@@ -184,33 +191,9 @@ struct StepContext {
   const std::vector<double>* flux_g;
   bool two_threads = false;  // the step runs on two threads (TwoFluid2D::threads())
 
-  // rows(j) for every row j of the cells, on two threads where the step has them (the even
-  // rows and the odd ones: a bed's dense rows shared), else in order; rows(j) must write its
-  // row's values only. An exception is the one the rows in order would have thrown first
-  // (that of the lowest row that threw: each half stops at its first).
-  template <class Rows> void for_rows(Rows&& rows) const {
-    if (!two_threads) {
-      for (int j = 0; j < ny; ++j) rows(j);
-      return;
-    }
-    std::array<std::exception_ptr, 2> error;
-    std::array<int, 2> failed{ny, ny};
-    TaskGraph t;
-    for (int first : {0, 1})
-      t.add([&, first] {
-        for (int j = first; j < ny; j += 2) {
-          try {
-            rows(j);
-          } catch (...) {
-            error[static_cast<std::size_t>(first)] = std::current_exception();
-            failed[static_cast<std::size_t>(first)] = j;
-            return;
-          }
-        }
-      });
-    t.run(true);
-    if (error[0] || error[1]) std::rethrow_exception(error[failed[0] < failed[1] ? 0 : 1]);
-  }
+  // rows(j) for every row j of the cells (cfd::for_rows: the even and the odd rows, so that a
+  // bed's dense rows are shared), on two threads where the step has them
+  template <class Rows> void for_rows(Rows&& rows) const { cfd::for_rows(two_threads, ny, rows); }
 
   // the side whose face this is: x on the x-edges or y on the y-edges
   [[nodiscard]] const Boundary2D& side_of(double x, double y) const {

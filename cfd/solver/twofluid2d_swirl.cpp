@@ -96,8 +96,8 @@ void solve_swirl(StepContext& C) {
   Eigen::VectorXd& w = W.w;
   w.resize(2 * n);
   for (std::size_t c = 0; c < un; ++c) {
-    w(static_cast<Eigen::Index>(c)) = o.ws[c];
-    w(static_cast<Eigen::Index>(un + c)) = o.wg[c];
+    w(static_cast<Eigen::Index>(c)) = C.guess(o.ws, o.prev_ws, c);
+    w(static_cast<Eigen::Index>(un + c)) = C.guess(o.wg, o.prev_wg, c);
   }
   // pfmg: the solids' swirl by multigrid, the gas' (inertia and drag against a tiny viscosity) by its diagonal
   if (!solve_system(W.swirl_solver, A, b, w, rep, C.sp.velocity_solver, {GridBlock{0, nx, ny, true}, GridBlock{n, nx, ny, false}})) throw TwoFluidFailure(fmt::format("swirl: singular system at t = {} s", o.time + dt));

@@ -21,13 +21,14 @@ using Vec = std::vector<double>;
 enum class Len { cells, x_faces, y_faces, faces };
 enum class Range { finite, alpha, positive };
 // Every array of the state and of the averages, each with its dataset name: one table for
-// the writer and the reader. The BDF2 history (prev_*) is all there or all empty.
+// the writer and the reader. The last step's fields (prev_*: BDF2's history and the
+// solves' extrapolated first guesses) are all there or all empty.
 struct FlowArray {
   const char* name;
   Vec cfd::TwoFluidState::*field;
   Len len;
   Range range = Range::finite;
-  bool bdf2 = false;
+  bool previous = false;  // one of the prev_* fields
 };
 constexpr FlowArray kFlow[] = {
     {"alpha", &cfd::TwoFluidState::alpha, Len::cells, Range::alpha},
@@ -278,19 +279,19 @@ Checkpoint read_checkpoint_h5(const std::string& path) {
     s.step = static_cast<long>(sc[1]);
     s.dt = sc[2];
     s.slip = sc[3];
-    bool bdf2_any = false, bdf2_all = true;
+    bool prev_any = false, prev_all = true;
     for (const auto& a : kFlow) {
       Vec& v = s.*a.field;
-      v = rd.array(flow, "/flow", a.name, rd.length(a.len), a.bdf2, Reader::what(a.len));
+      v = rd.array(flow, "/flow", a.name, rd.length(a.len), a.previous, Reader::what(a.len));
       rd.values(v, a.range);
-      if (a.bdf2) {
-        bdf2_any = bdf2_any || !v.empty();
-        bdf2_all = bdf2_all && !v.empty();
+      if (a.previous) {
+        prev_any = prev_any || !v.empty();
+        prev_all = prev_all && !v.empty();
       }
     }
-    if (bdf2_any && !bdf2_all) {
+    if (prev_any && !prev_all) {
       rd.where = "/flow/prev_*";
-      rd.fail("the BDF2 history is there only in part; allowed: every prev_ array, or none");
+      rd.fail("the last step's fields are there only in part; allowed: every prev_ array, or none");
     }
 
     rd.where = "/progress";

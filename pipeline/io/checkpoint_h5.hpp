@@ -33,7 +33,7 @@ struct Checkpoint {
 //! (no linear-solve counts; the case text as an attribute; no case_effective) still read.
 [[nodiscard]] Checkpoint read_checkpoint_h5(const std::string& path);
 
-//! alpha_s of the state (and of its BDF2 history) below the run's packing limit alpha_max:
+//! alpha_s of the state (and of its last step's, prev_alpha) below the run's packing limit alpha_max:
 //! InputError naming the file, the dataset, the cell and the value otherwise.
 void check_checkpoint_packing(const Checkpoint& k, const std::string& path, double alpha_max);
 

@@ -119,6 +119,55 @@ TEST(DiscImpeller, ImplicitSolidsPressureGivesTheSameSteadyStateInFewerSteps) {
   EXPECT_LT(static_cast<double>(i.steps), 0.95 * static_cast<double>(e.steps));
 }
 
+// The swirl's and the momentum's solves start from the last two steps' values extrapolated in
+// time (TwoFluidSpec::extrapolate_guess): fewer BiCGSTAB iterations (0.86x measured here, 0.74x
+// at 8k cells in bench_cfd), and a flow as close to the solves' exact one as without. The
+// spin-up's first 0.05 s from rest at 800 rpm (109 steps of up to dt_max), against a run with
+// the linear systems solved to 1e-11.
+TEST(DiscImpeller, ExtrapolatedFirstGuessesCutIterationsAndKeepTheAccuracy) {
+  const Closures cl = closures();
+  struct Run {
+    TwoFluidState state;
+    long iterations = 0, steps = 0;
+  };
+  auto run = [&](bool extrapolate, double tolerance) {
+    DiscImpellerSetup d = make_disc_impeller(coarse(800), cl, Gas{});
+    d.flow.extrapolate_guess = extrapolate;
+    d.flow.linear_tolerance = tolerance;
+    TwoFluid2D flow(d.flow, d.initial);
+    Run r;
+    while (flow.state().time < 0.05) {
+      r.iterations += flow.step(0.05).linear_iterations;
+      ++r.steps;
+    }
+    r.state = flow.state();
+    return r;
+  };
+  const Run exact = run(false, 1e-11), plain = run(false, 1e-6), ex = run(true, 1e-6);
+  EXPECT_TRUE(plain.state.prev_ws.empty());  // no BDF2, no extrapolation: no last step's fields
+  EXPECT_EQ(ex.state.prev_ws.size(), ex.state.ws.size());
+  // the largest difference from the exact solves' run, over the largest value
+  auto error = [&](const Run& r, auto field) {
+    const std::vector<double>&a = r.state.*field, &b = exact.state.*field;
+    double d = 0.0, m = 0.0;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      d = std::max(d, std::abs(a[k] - b[k]));
+      m = std::max(m, std::abs(b[k]));
+    }
+    return d / m;
+  };
+  for (auto field : {&TwoFluidState::ws, &TwoFluidState::us, &TwoFluidState::vs, &TwoFluidState::alpha, &TwoFluidState::theta}) {
+    const double e_plain = error(plain, field), e_ex = error(ex, field);
+    std::printf("error against the exact solves: %.2e without, %.2e extrapolated\n", e_plain, e_ex);
+    EXPECT_LT(e_ex, 2.0 * e_plain + 1e-6);
+    EXPECT_LT(e_ex, 3e-3);
+  }
+  std::printf("steps %ld / %ld / %ld; BiCGSTAB iterations %ld exact, %ld without, %ld extrapolated\n", exact.steps, plain.steps, ex.steps,
+              exact.iterations, plain.iterations, ex.iterations);
+  EXPECT_EQ(ex.state.time, plain.state.time);
+  EXPECT_LT(static_cast<double>(ex.iterations), 0.9 * static_cast<double>(plain.iterations));
+}
+
 // (both forms of the solids pressure: the implicit one's step limit and correction are functions
 // of the state alone, so a restart needs nothing the checkpoint does not hold)
 class DiscImpellerRestart : public ::testing::TestWithParam<bool> {};

@@ -139,9 +139,9 @@ TEST(Checkpoint, ArraysMustFitTheGrid) {
   replace(f, "/flow", "us", {0.0, 0.0, 0.0});
   expect_has(read_error(f), "/flow/us: has 3 values; the grid 3 x 1 needs 4 (one per x-face");
   replace(f, "/flow", "us", {0.0, 0.0, 0.0, 0.0});
-  // the BDF2 history: all or none
+  // the last step's fields: all or none
   replace(f, "/flow", "prev_alpha", {0.1, 0.2, 0.3});
-  expect_has(read_error(f), "/flow/prev_*: the BDF2 history is there only in part");
+  expect_has(read_error(f), "/flow/prev_*: the last step's fields are there only in part");
   replace(f, "/flow", "prev_alpha", {0.1, 0.2});
   expect_has(read_error(f), "/flow/prev_alpha: has 2 values; the grid 3 x 1 needs 3 (one per cell) or none");
   replace(f, "/flow", "prev_alpha", {});
