@@ -1,8 +1,9 @@
 #pragma once
 //! \file cfd/solver/linear.hpp
 //! The sparse linear solves of the transient two-fluid solver (swirl, in-plane momentum,
-//! granular energy): BiCGSTAB preconditioned by ILU(0), warm-started from the last step's
-//! values, with a sparse LU as the counted fallback.
+//! granular energy): BiCGSTAB preconditioned by ILU(0), from the caller's first guess (the
+//! two-fluid solver's: the last steps' values, extrapolated), with a sparse LU as the counted
+//! fallback.
 //!
 //! The matrices are rebuilt every time step on the same pattern (cfd::SparsityCache), so a
 //! LinearSolver keeps, between calls, everything that depends on the pattern only: the ILU's

@@ -187,7 +187,7 @@ double TwoFluid2D::choose_step(double t_stop, std::string& limit, int& cell) con
   };
   std::vector<Limit> rows(static_cast<std::size_t>(G.ny), Limit{dt});
   const std::size_t off = G.nxf();
-  for_rows(threads() > 1, G.ny, [&](int j) {
+  for_rows(threads() > 1 && G.n >= detail::StepContext::kLightLoopCells, G.ny, [&](int j) {
     Limit& row = rows[static_cast<std::size_t>(j)];
     int here = -1;  // the cell being looked at
     auto take = [&](double v, const char* why) {

@@ -57,7 +57,7 @@ void solve_energy_stage(StepContext& C) {
         prod[c] = 2.0 * L[c].mu_production() * dev + L[c].bulk_viscosity * tr * tr;
         divu[c] = tr;
       }
-    });
+    }, StepContext::kLightLoopCells);
   }
   if (cl.algebraic_temperature()) {
     for (std::size_t c = 0; c < un; ++c) s.theta[c] = cl.equilibrium_theta(a1[c] + eps, s.shear[c]) + 1e-12;

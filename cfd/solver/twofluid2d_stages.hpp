@@ -192,8 +192,14 @@ struct StepContext {
   bool two_threads = false;  // the step runs on two threads (TwoFluid2D::threads())
 
   // rows(j) for every row j of the cells (cfd::for_rows: the even and the odd rows, so that a
-  // bed's dense rows are shared), on two threads where the step has them
-  template <class Rows> void for_rows(Rows&& rows) const { cfd::for_rows(two_threads, ny, rows); }
+  // bed's dense rows are shared), on two threads where the step has them and the grid has at
+  // least min_cells cells (a light loop's rows on two threads cost more than they save on
+  // small grids: below)
+  template <class Rows> void for_rows(Rows&& rows, int min_cells = 0) const { cfd::for_rows(two_threads && n >= min_cells, ny, rows); }
+  // the grids from which a light loop (a few flops a cell: the pressure correction's faces,
+  // Theta's production, the step limit's scan) runs on two threads: a two-thread region costs
+  // about 10 us, these loops 20-50 ns a cell (at 512 cells they made a step 6-14 % dearer)
+  static constexpr int kLightLoopCells = 4096;
 
   // the side whose face this is: x on the x-edges or y on the y-edges
   [[nodiscard]] const Boundary2D& side_of(double x, double y) const {
