@@ -197,8 +197,10 @@ struct StepContext {
   // small grids: below)
   template <class Rows> void for_rows(Rows&& rows, int min_cells = 0) const { cfd::for_rows(two_threads && n >= min_cells, ny, rows); }
   // the grids from which a light loop (a few flops a cell: the pressure correction's faces,
-  // Theta's production, the step limit's scan) runs on two threads: a two-thread region costs
-  // about 10 us, these loops 20-50 ns a cell (at 512 cells they made a step 6-14 % dearer)
+  // Theta's production, the step limit's scan) runs on two threads: a two-thread region (a
+  // TaskGraph and an OpenMP team) costs microseconds, these loops 25-35 ns a cell at 8k cells
+  // (with them on two threads the disc impeller's step at 512 cells measured 1.06x the build
+  // before them, with them in turn 1.02x)
   static constexpr int kLightLoopCells = 4096;
 
   // the side whose face this is: x on the x-edges or y on the y-edges
