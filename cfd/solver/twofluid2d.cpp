@@ -41,7 +41,7 @@ void TwoFluidSpec::validate() const {
   range("alpha_floor", alpha_floor, 0.0, 1e-2);
   range("packing_band", packing_band, 0.0, 0.1);
   range("pressure_tolerance", pressure_tolerance, 0.0, 1e-3);
-  range("linear_tolerance", linear_tolerance, 0.0, 1e-3);
+  range("linear_tolerance", linear_tolerance, 1e-14, 1e-3);
   if (threads < 0) throw std::invalid_argument(fmt::format("two-fluid solver: threads = {}; allowed: 0 (OpenMP's default) or more", threads));
   if (velocity_solver == LinearSolver::Method::amg && !AmgSolver::available())
     throw std::invalid_argument("two-fluid solver: the algebraic multigrid needs hypre (libhypre-dev) at build time; this build has none; allowed: ilu");
@@ -171,10 +171,12 @@ double TwoFluid2D::choose_step(double t_stop, std::string& limit, int& cell) con
   double dt = spec_.dt_max;
   limit = "dt_max";
   cell = -1;
-  if (s_.dt > 0.0 && spec_.dt_growth * s_.dt < dt) {
-    dt = spec_.dt_growth * s_.dt;
-    limit = "growth";
-  } else if (s_.dt <= 0.0 && spec_.dt_initial < dt) {
+  if (s_.dt > 0.0) {
+    if (spec_.dt_growth * s_.dt < dt) {
+      dt = spec_.dt_growth * s_.dt;
+      limit = "growth";
+    }
+  } else if (spec_.dt_initial < dt) {
     dt = spec_.dt_initial;
     limit = "dt_initial";
   }
@@ -188,7 +190,7 @@ double TwoFluid2D::choose_step(double t_stop, std::string& limit, int& cell) con
   std::vector<Limit> rows(static_cast<std::size_t>(G.ny), Limit{dt});
   const std::size_t off = G.nxf();
   for_rows(threads() > 1 && G.n >= detail::StepContext::kLightLoopCells, G.ny, [&](int j) {
-    Limit& row = rows[static_cast<std::size_t>(j)];
+    Limit row = rows[static_cast<std::size_t>(j)];  // (stored at the row's end: no false sharing)
     int here = -1;  // the cell being looked at
     auto take = [&](double v, const char* why) {
       if (v < row.dt) row = Limit{v, why, here};
@@ -234,6 +236,7 @@ double TwoFluid2D::choose_step(double t_stop, std::string& limit, int& cell) con
         if (c2 > 0.0) take(spec_.acoustic_cfl * h / std::sqrt(c2), "acoustic");
       }
     }
+    rows[static_cast<std::size_t>(j)] = row;
   });
   for (const Limit& row : rows)
     if (row.why && row.dt < dt) {

@@ -47,6 +47,10 @@ void check_and_report(StepContext& C) {
     s.prev_ug = o.ug;
     s.prev_vs = o.vs;
     s.prev_vg = o.vg;
+  } else {
+    // neither uses them: none kept (a state handed on from a run that kept them would otherwise
+    // carry a stale x^{n-1} to a later BDF2 run)
+    for (auto* v : {&s.prev_alpha, &s.prev_ws, &s.prev_wg, &s.prev_us, &s.prev_ug, &s.prev_vs, &s.prev_vg}) v->clear();
   }
   rep.dt = dt;
   rep.time = s.time;

@@ -601,6 +601,7 @@ CfdSetup cfd_setup(const Case& c) {
     if (s.pressure_solver == cfd::PressureSolver::multigrid && !cfd::StructPoisson::available())
       throw c.error("cfd.transient.pressure_solver", "multigrid needs hypre (libhypre-dev) at build time and this build has none; allowed: direct, auto");
     s.pressure_tolerance = c.real("cfd.transient.pressure_tolerance");
+    s.linear_tolerance = c.real("cfd.transient.linear_tolerance");
     const std::string vs = c.string("cfd.transient.velocity_solver");
     s.velocity_solver_auto = vs == "auto";
     s.velocity_solver = vs == "amg" ? cfd::LinearSolver::Method::amg : vs == "pfmg" ? cfd::LinearSolver::Method::pfmg : cfd::LinearSolver::Method::ilu;

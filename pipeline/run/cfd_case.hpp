@@ -34,6 +34,7 @@ struct CfdSetup {
   bool bdf2 = false;
   cfd::PressureSolver pressure_solver = cfd::PressureSolver::direct;
   double pressure_tolerance = 1e-10;
+  double linear_tolerance = 1e-6;  //!< the velocity and Theta systems' relative residual
   cfd::LinearSolver::Method velocity_solver = cfd::LinearSolver::Method::ilu;
   //! "auto" (the default of both): the multigrid pressure and the block PFMG from kAutoCells
   //! cells on (with hypre), the direct pressure and ILU below (resolve_solvers)

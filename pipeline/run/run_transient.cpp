@@ -249,6 +249,7 @@ int run_transient_case(const Case& c, CfdSetup& setup, const RunOptions& opt) {
     b.flow.bdf2 = setup.bdf2;
     resolve_solvers(setup, b.grid->cells(), b.flow.pressure_solver, b.flow.velocity_solver);
     b.flow.pressure_tolerance = setup.pressure_tolerance;
+    b.flow.linear_tolerance = setup.linear_tolerance;
     b.flow.implicit_solids_pressure = setup.implicit_solids_pressure;
     b.flow.dt_min = setup.dt_min;
     b.flow.validate();

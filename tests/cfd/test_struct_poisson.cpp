@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -521,6 +522,7 @@ TEST_P(TwoThreads, GiveTheAnswersOfOneBitForBit) {
   for (int k = 0; k < 80; ++k) {
     const StepReport a = one.step(1.0), b = two.step(1.0);
     ASSERT_EQ(a.dt, b.dt) << "step " << k;
+    EXPECT_EQ(a.limit, b.limit);
     EXPECT_EQ(a.linear_iterations, b.linear_iterations);
     EXPECT_EQ(a.pressure_iterations, b.pressure_iterations);
     EXPECT_EQ(a.direct_solves + a.amg_fallbacks, b.direct_solves + b.amg_fallbacks);
@@ -551,6 +553,45 @@ INSTANTIATE_TEST_SUITE_P(Solvers, TwoThreads,
                            return std::string(v == LinearSolver::Method::ilu ? "ilu" : v == LinearSolver::Method::pfmg ? "pfmg" : "amg") +
                                   (i.param.second == PressureSolver::direct ? "_direct" : "_multigrid");
                          });
+
+// The light row loops (the step limit's scan, the pressure correction's faces, Theta's
+// production) go to two threads from StepContext::kLightLoopCells = 4096 cells: at 46 x 92 cells
+// the disc impeller's steps, their limits and the fields are bit for bit those of one thread.
+TEST(TwoThreads, LightLoopsFromTheirThresholdGiveTheAnswersOfOneBitForBit) {
+  const Closures cl = test::disc_closures();
+  DiscImpellerSpec d = test::coarse_disc(800);
+  d.cells_r = 46;
+  d.cells_z = 92;
+  DiscImpellerSetup s = make_disc_impeller(d, cl, Gas{});
+  ASSERT_GE(s.grid->cells(), 4096);
+  s.flow.threads = 1;
+  TwoFluid2D one(s.flow, s.initial);
+  s.flow.threads = 2;
+  TwoFluid2D two(s.flow, s.initial);
+  if (two.threads() == 1) GTEST_SKIP() << "a build without OpenMP: one thread";
+  std::set<std::string> limits;
+  for (int k = 0; k < 30; ++k) {
+    const StepReport a = one.step(1.0), b = two.step(1.0);
+    ASSERT_EQ(a.dt, b.dt) << "step " << k;
+    EXPECT_EQ(a.limit, b.limit);
+    EXPECT_EQ(a.linear_iterations, b.linear_iterations);
+    EXPECT_EQ(a.torque, b.torque);
+    limits.insert(b.limit);
+  }
+  EXPECT_GE(limits.size(), 2U);  // the scan chose among cells' limits, not only the growth one
+  const TwoFluidState &x = one.state(), &y = two.state();
+  EXPECT_EQ(x.alpha, y.alpha);
+  EXPECT_EQ(x.theta, y.theta);
+  EXPECT_EQ(x.shear, y.shear);
+  EXPECT_EQ(x.ws, y.ws);
+  EXPECT_EQ(x.us, y.us);
+  EXPECT_EQ(x.vs, y.vs);
+  EXPECT_EQ(x.ug, y.ug);
+  EXPECT_EQ(x.vg, y.vg);
+  EXPECT_EQ(x.flux_s, y.flux_s);
+  EXPECT_EQ(x.flux_g, y.flux_g);
+  EXPECT_EQ(x.p, y.p);
+}
 
 // The multigrid pressure sets its hierarchy up for every solve, as the block PFMG does, so a
 // solve is a function of its matrix alone: a run restarted from its state mid-run (what a

@@ -332,3 +332,16 @@ TEST(CfdCase, AutoSolversFollowTheCells) {
   EXPECT_EQ(p, hsgsim::cfd::PressureSolver::direct);
   EXPECT_EQ(v, hsgsim::cfd::LinearSolver::Method::ilu);
 }
+
+// cfd.transient.linear_tolerance: read into the setup (1e-6 by default), a value out of
+// (1e-14, 1e-3] refused with the key and the range
+TEST(CfdCase, LinearToleranceIsReadAndChecked) {
+  const std::string disc = "[cfd]\nscene = \"disc_impeller\"\n";
+  EXPECT_DOUBLE_EQ(cfd_setup(Case::from_string(disc, "disc.toml")).linear_tolerance, 1e-6);
+  EXPECT_DOUBLE_EQ(cfd_setup(Case::from_string(disc, "disc.toml", {"cfd.transient.linear_tolerance=1e-9"})).linear_tolerance, 1e-9);
+  for (const char* v : {"0", "1e-15", "0.01"}) {
+    const std::string m = message(disc, {std::string("cfd.transient.linear_tolerance=") + v});
+    expect_has(m, "cfd.transient.linear_tolerance");
+    expect_has(m, "(1e-14, 0.001]");
+  }
+}
