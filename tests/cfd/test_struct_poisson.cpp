@@ -499,6 +499,21 @@ struct CoarseDisc {
   Closures cl = test::disc_closures();
   DiscImpellerSetup s = make_disc_impeller(test::coarse_disc(800), cl, Gas{});
 };
+// every field of two states, bit for bit
+void expect_same_fields(const TwoFluidState& x, const TwoFluidState& y) {
+  EXPECT_EQ(x.alpha, y.alpha);
+  EXPECT_EQ(x.theta, y.theta);
+  EXPECT_EQ(x.shear, y.shear);
+  EXPECT_EQ(x.ws, y.ws);
+  EXPECT_EQ(x.wg, y.wg);
+  EXPECT_EQ(x.us, y.us);
+  EXPECT_EQ(x.vs, y.vs);
+  EXPECT_EQ(x.ug, y.ug);
+  EXPECT_EQ(x.vg, y.vg);
+  EXPECT_EQ(x.flux_s, y.flux_s);
+  EXPECT_EQ(x.flux_g, y.flux_g);
+  EXPECT_EQ(x.p, y.p);
+}
 }  // namespace
 
 // (velocity solver, pressure solver): the LDLT's factorisation on the second thread while hypre
@@ -530,17 +545,8 @@ TEST_P(TwoThreads, GiveTheAnswersOfOneBitForBit) {
     iterations += b.linear_iterations;
   }
   EXPECT_GT(iterations, 80);  // the velocity systems were solved iteratively (not a trivial flow)
-  const TwoFluidState &x = one.state(), &y = two.state();
-  EXPECT_GT(*std::max_element(y.ws.begin(), y.ws.end()), 0.1);  // the bed turns (m/s)
-  EXPECT_EQ(x.alpha, y.alpha);
-  EXPECT_EQ(x.theta, y.theta);
-  EXPECT_EQ(x.ws, y.ws);
-  EXPECT_EQ(x.wg, y.wg);
-  EXPECT_EQ(x.us, y.us);
-  EXPECT_EQ(x.vs, y.vs);
-  EXPECT_EQ(x.ug, y.ug);
-  EXPECT_EQ(x.vg, y.vg);
-  EXPECT_EQ(x.p, y.p);
+  EXPECT_GT(*std::max_element(two.state().ws.begin(), two.state().ws.end()), 0.1);  // the bed turns (m/s)
+  expect_same_fields(one.state(), two.state());
 }
 INSTANTIATE_TEST_SUITE_P(Solvers, TwoThreads,
                          ::testing::Values(std::pair{LinearSolver::Method::ilu, PressureSolver::direct},
@@ -579,18 +585,7 @@ TEST(TwoThreads, LightLoopsFromTheirThresholdGiveTheAnswersOfOneBitForBit) {
     limits.insert(b.limit);
   }
   EXPECT_GE(limits.size(), 2U);  // the scan chose among cells' limits, not only the growth one
-  const TwoFluidState &x = one.state(), &y = two.state();
-  EXPECT_EQ(x.alpha, y.alpha);
-  EXPECT_EQ(x.theta, y.theta);
-  EXPECT_EQ(x.shear, y.shear);
-  EXPECT_EQ(x.ws, y.ws);
-  EXPECT_EQ(x.us, y.us);
-  EXPECT_EQ(x.vs, y.vs);
-  EXPECT_EQ(x.ug, y.ug);
-  EXPECT_EQ(x.vg, y.vg);
-  EXPECT_EQ(x.flux_s, y.flux_s);
-  EXPECT_EQ(x.flux_g, y.flux_g);
-  EXPECT_EQ(x.p, y.p);
+  expect_same_fields(one.state(), two.state());
 }
 
 // The multigrid pressure sets its hierarchy up for every solve, as the block PFMG does, so a
