@@ -499,6 +499,14 @@ struct CoarseDisc {
   Closures cl = test::disc_closures();
   DiscImpellerSetup s = make_disc_impeller(test::coarse_disc(800), cl, Gas{});
 };
+// two steps' reports: the same limit, iterations, fallbacks and torques
+void expect_same_step(const StepReport& a, const StepReport& b) {
+  EXPECT_EQ(a.limit, b.limit);
+  EXPECT_EQ(a.linear_iterations, b.linear_iterations);
+  EXPECT_EQ(a.pressure_iterations, b.pressure_iterations);
+  EXPECT_EQ(a.direct_solves + a.amg_fallbacks, b.direct_solves + b.amg_fallbacks);
+  EXPECT_EQ(a.torque, b.torque);
+}
 // every field of two states, bit for bit
 void expect_same_fields(const TwoFluidState& x, const TwoFluidState& y) {
   EXPECT_EQ(x.alpha, y.alpha);
@@ -537,11 +545,7 @@ TEST_P(TwoThreads, GiveTheAnswersOfOneBitForBit) {
   for (int k = 0; k < 80; ++k) {
     const StepReport a = one.step(1.0), b = two.step(1.0);
     ASSERT_EQ(a.dt, b.dt) << "step " << k;
-    EXPECT_EQ(a.limit, b.limit);
-    EXPECT_EQ(a.linear_iterations, b.linear_iterations);
-    EXPECT_EQ(a.pressure_iterations, b.pressure_iterations);
-    EXPECT_EQ(a.direct_solves + a.amg_fallbacks, b.direct_solves + b.amg_fallbacks);
-    EXPECT_EQ(a.torque, b.torque);
+    expect_same_step(a, b);
     iterations += b.linear_iterations;
   }
   EXPECT_GT(iterations, 80);  // the velocity systems were solved iteratively (not a trivial flow)
@@ -579,9 +583,7 @@ TEST(TwoThreads, LightLoopsFromTheirThresholdGiveTheAnswersOfOneBitForBit) {
   for (int k = 0; k < 30; ++k) {
     const StepReport a = one.step(1.0), b = two.step(1.0);
     ASSERT_EQ(a.dt, b.dt) << "step " << k;
-    EXPECT_EQ(a.limit, b.limit);
-    EXPECT_EQ(a.linear_iterations, b.linear_iterations);
-    EXPECT_EQ(a.torque, b.torque);
+    expect_same_step(a, b);
     limits.insert(b.limit);
   }
   EXPECT_GE(limits.size(), 2U);  // the scan chose among cells' limits, not only the growth one
