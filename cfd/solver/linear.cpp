@@ -113,6 +113,8 @@ void LinearSolver::precondition(const RowMatrix& A, Eigen::VectorXd& x) {
 
 // Right-preconditioned BiCGSTAB (van der Vorst 1992) with a restart when r0 . r vanishes.
 bool LinearSolver::bicgstab(const RowMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+  const bool ready = residual_ready_;  // r_ = b - A x already (solve's choice of guess): this call only
+  residual_ready_ = false;
   const auto n = A.rows();
   const double bb = b.squaredNorm();
   if (bb == 0.0) {
@@ -120,8 +122,10 @@ bool LinearSolver::bicgstab(const RowMatrix& A, const Eigen::VectorXd& b, Eigen:
     return true;
   }
   const double tol2 = tolerance * tolerance * bb;
-  spmv(A, x, r_);
-  r_ = b - r_;
+  if (!ready) {
+    spmv(A, x, r_);
+    r_ = b - r_;
+  }
   if (r_.squaredNorm() <= tol2) return true;
   r0_ = r_;
   double r0n = r0_.squaredNorm();
@@ -168,15 +172,30 @@ bool LinearSolver::bicgstab(const RowMatrix& A, const Eigen::VectorXd& b, Eigen:
   return false;
 }
 
-bool LinearSolver::solve(const RowMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+bool LinearSolver::solve(const RowMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x, const Eigen::VectorXd* other) {
   iterations_ = mg_iterations_ = 0;
-  direct_ = fallback_ = false;
+  direct_ = fallback_ = other_ = false;
+  residual_ready_ = false;
   if (!A.isCompressed()) {
     RowMatrix c = A;
     c.makeCompressed();
-    return solve(c, b, x);
+    return solve(c, b, x, other);
   }
   if (x.size() != A.rows()) x.setZero(A.rows());
+  if (other && other->size() == x.size()) {
+    // the guess with the smaller residual (a non-finite one loses)
+    spmv(A, x, r_);
+    r_ = b - r_;
+    spmv(A, *other, t_);
+    t_ = b - t_;
+    const double rx = r_.squaredNorm(), ro = t_.squaredNorm();
+    if (ro < rx || (!std::isfinite(rx) && std::isfinite(ro))) {
+      x = *other;
+      r_.swap(t_);
+      other_ = true;
+    }
+    residual_ready_ = method != Method::amg;  // (BoomerAMG's solve takes x alone)
+  }
   guess_ = x;
   if (method == Method::pfmg) {
     if (!pfmg_ || pfmg_->blocks() != blocks) pfmg_ = std::make_unique<StructBlockPreconditioner>(blocks);

@@ -71,8 +71,10 @@ class LinearSolver {
   std::vector<GridBlock> blocks;
 
   //! Solves A x = b (A row-major and compressed), x the initial guess on entry. Returns false
-  //! only when the direct fallback fails as well (singular or non-finite).
-  bool solve(const RowMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x);
+  //! only when the direct fallback fails as well (singular or non-finite). `other` (optional, of
+  //! x's size): a second first guess; the one with the smaller residual |b - A x| is taken
+  //! (one product with A more; used_other() says which).
+  bool solve(const RowMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x, const Eigen::VectorXd* other = nullptr);
   //! Solves A x = b by the sparse LU alone (used_direct() is then true); false when it fails
   //! (singular or non-finite; x unchanged).
   bool solve_direct(const RowMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x);
@@ -82,6 +84,8 @@ class LinearSolver {
   //! amg, pfmg: whether the last solve's multigrid failed and ILU-BiCGSTAB (or the LU) took
   //! over (counted in StepReport::amg_fallbacks for either).
   [[nodiscard]] bool used_fallback() const { return fallback_; }
+  //! Whether the last solve started from `other` (its residual the smaller).
+  [[nodiscard]] bool used_other() const { return other_; }
   [[nodiscard]] const Ilu0& preconditioner() const { return ilu_; }
 
  private:
@@ -93,7 +97,8 @@ class LinearSolver {
   bool use_pfmg_ = false;  // the preconditioner of the running bicgstab
   Eigen::VectorXd r_, r0_, p_, v_, y_, s_, z_, t_, guess_;
   int iterations_ = 0, mg_iterations_ = 0;  // (the latter: a failed pfmg solve's)
-  bool direct_ = false, fallback_ = false;
+  bool direct_ = false, fallback_ = false, other_ = false;
+  bool residual_ready_ = false;  // r_ holds b - A x for the next bicgstab's x (solve's choice of guess)
 };
 
 }  // namespace hsgsim::cfd

@@ -122,9 +122,12 @@ struct TwoFluidSpec {
   bool bdf2 = false;
   //! The first guess of the swirl's and the in-plane momentum's solves: the last two steps'
   //! values extrapolated linearly in time, x^n + (dt / dt_prev) (x^n - x^{n-1}), rather than
-  //! x^n. The same answers to the solvers' tolerance from a guess an order of dt closer, so
-  //! fewer BiCGSTAB iterations (docs/cfd.md); it keeps the last step's fields in the state
-  //! (prev_*, which the checkpoint carries). false: x^n (kept for comparison).
+  //! x^n; each solve takes that or x^n, whichever has the smaller residual (one product with the
+  //! matrix more: near a steady state the last two steps differ mostly by their solves' own
+  //! error, which extrapolating would carry on). The same answers to the solvers' tolerance
+  //! from a guess an order of dt closer in a transient, so fewer BiCGSTAB iterations
+  //! (docs/cfd.md); it keeps the last step's fields in the state (prev_*, which the checkpoint
+  //! carries). false: x^n (kept for comparison).
   bool extrapolate_guess = true;
   //! The pressure correction's linear solver: direct (Eigen's sparse LDLT, symbolic part once) or
   //! multigrid (hypre's PFMG-preconditioned CG, cfd/solver/struct_poisson.hpp; needs a build

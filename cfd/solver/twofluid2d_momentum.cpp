@@ -154,15 +154,22 @@ void solve_momentum_phase(StepContext& C, int k, StepReport& rep) {
   const auto& u1 = gas_phase ? o.prev_ug : o.prev_us;
   const auto& v1 = gas_phase ? o.prev_vg : o.prev_vs;
   P.x.resize(P.b.size());
+  P.x_last.resize(P.b.size());
   for (int j = 0; j < ny; ++j)
-    for (int i = 1; i < nx; ++i) P.x(j * (nx - 1) + i - 1) = C.guess(u0, u1, G.ux(i, j));
+    for (int i = 1; i < nx; ++i) {
+      P.x(j * (nx - 1) + i - 1) = C.guess(u0, u1, G.ux(i, j));
+      P.x_last(j * (nx - 1) + i - 1) = u0[G.ux(i, j)];
+    }
   for (int j = 1; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) P.x((nx - 1) * ny + (j - 1) * nx + i) = C.guess(v0, v1, G.vy(i, j));
+    for (int i = 0; i < nx; ++i) {
+      P.x((nx - 1) * ny + (j - 1) * nx + i) = C.guess(v0, v1, G.vy(i, j));
+      P.x_last((nx - 1) * ny + (j - 1) * nx + i) = v0[G.vy(i, j)];
+    }
   // pfmg: the solids' u and v faces by multigrid, in turn; the gas' system (inertia and
   // drag against a tiny viscosity: one or two ILU iterations) by ILU
   std::vector<GridBlock> blocks;
   if (!gas_phase) blocks = {GridBlock{0, nx - 1, ny, true}, GridBlock{(nx - 1) * ny, nx, ny - 1, true}};
-  if (!solve_system(W.momentum_solver[static_cast<std::size_t>(k)], A, P.b, P.x, rep, C.sp.velocity_solver, blocks))
+  if (!solve_system(W.momentum_solver[static_cast<std::size_t>(k)], A, P.b, P.x, rep, C.sp.velocity_solver, blocks, C.ex > 0.0 ? &P.x_last : nullptr))
     throw TwoFluidFailure(fmt::format("{} momentum: singular system at t = {} s", gas_phase ? "gas" : "solids", o.time + C.dt));
   momentum_velocities(P.mp, P.x, P.v);
 }

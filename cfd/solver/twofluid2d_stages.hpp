@@ -127,11 +127,11 @@ struct TwoFluidCache {
   std::vector<double> qx, qy;
   SwirlProblem2D sp, gp;
   SwirlOperator os, og;
-  Eigen::VectorXd b, w, rhs, pc, eb, th;
+  Eigen::VectorXd b, w, w_last, rhs, pc, eb, th;  // (w_last: the swirl's x^n, the second first guess)
   struct Phase {
     MomentumProblem2D mp;
     std::vector<double> cen;  // the centrifugal force of the new swirl per cell (axisymmetric)
-    Eigen::VectorXd x, b, diag;
+    Eigen::VectorXd x, x_last, b, diag;  // (x_last: x^n, the second first guess)
     MomentumSolution v;
   };
   std::array<Phase, 2> ph;  // solids, gas
@@ -176,7 +176,9 @@ struct StepContext {
   const bool bdf2;
   const double om, a0, a1c, a2;
   // the extrapolated first guesses (TwoFluidSpec::extrapolate_guess): x^n + ex (x^n - x^{n-1}),
-  // ex = dt / dt_prev; 0 without (off, or no last step's fields)
+  // ex = dt / dt_prev; 0 without (off, or no last step's fields). The solve takes it or x^n,
+  // whichever has the smaller residual: near a steady state the difference of the last two
+  // steps is mostly their solves' own error, which the extrapolation would carry on
   const double ex;
   [[nodiscard]] double guess(const std::vector<double>& now, const std::vector<double>& prev, std::size_t i) const {
     return ex > 0.0 ? now[i] + ex * (now[i] - prev[i]) : now[i];
@@ -267,16 +269,17 @@ struct StepContext {
 
 // One linear solve of the step, its iterations and fallback counted in the report. `blocks`:
 // the system's structured blocks for method pfmg (the multigrid ones where the viscous
-// coupling is strong); none (or an empty block) makes pfmg an ilu solve.
+// coupling is strong); none (or an empty block) makes pfmg an ilu solve. `other`: a second
+// first guess (LinearSolver::solve takes the one with the smaller residual).
 inline bool solve_system(LinearSolver& ls, const RowMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x, StepReport& rep,
-                         LinearSolver::Method method, const std::vector<GridBlock>& blocks = {}) {
+                         LinearSolver::Method method, const std::vector<GridBlock>& blocks = {}, const Eigen::VectorXd* other = nullptr) {
   if (method == LinearSolver::Method::pfmg) {
     const bool usable = !blocks.empty() && std::all_of(blocks.begin(), blocks.end(), [](const GridBlock& k) { return k.nx > 0 && k.ny > 0; });
     if (usable) ls.blocks.assign(blocks.begin(), blocks.end());
     else method = LinearSolver::Method::ilu;
   }
   ls.method = method;
-  const bool ok = ls.solve(A, b, x);
+  const bool ok = ls.solve(A, b, x, other);
   rep.linear_iterations += ls.iterations();
   if (ls.used_direct()) ++rep.direct_solves;
   if (ls.used_fallback()) ++rep.amg_fallbacks;

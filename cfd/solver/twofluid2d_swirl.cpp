@@ -93,14 +93,19 @@ void solve_swirl(StepContext& C) {
       T.emplace_back(n + g.cell(i, ny - 1), n + g.cell(i, ny - 1), -rg * std::max(F, 0.0) * swirl_lever(g, i));
     }
   const RowMatrix& A = W.swirl.build(T, 2 * n);
-  Eigen::VectorXd& w = W.w;
+  Eigen::VectorXd &w = W.w, &w_last = W.w_last;
   w.resize(2 * n);
+  w_last.resize(2 * n);
   for (std::size_t c = 0; c < un; ++c) {
     w(static_cast<Eigen::Index>(c)) = C.guess(o.ws, o.prev_ws, c);
     w(static_cast<Eigen::Index>(un + c)) = C.guess(o.wg, o.prev_wg, c);
+    w_last(static_cast<Eigen::Index>(c)) = o.ws[c];
+    w_last(static_cast<Eigen::Index>(un + c)) = o.wg[c];
   }
   // pfmg: the solids' swirl by multigrid, the gas' (inertia and drag against a tiny viscosity) by its diagonal
-  if (!solve_system(W.swirl_solver, A, b, w, rep, C.sp.velocity_solver, {GridBlock{0, nx, ny, true}, GridBlock{n, nx, ny, false}})) throw TwoFluidFailure(fmt::format("swirl: singular system at t = {} s", o.time + dt));
+  if (!solve_system(W.swirl_solver, A, b, w, rep, C.sp.velocity_solver, {GridBlock{0, nx, ny, true}, GridBlock{n, nx, ny, false}},
+                    C.ex > 0.0 ? &w_last : nullptr))
+    throw TwoFluidFailure(fmt::format("swirl: singular system at t = {} s", o.time + dt));
   for (std::size_t c = 0; c < un; ++c) {
     s.ws[c] = w(static_cast<Eigen::Index>(c));
     s.wg[c] = w(static_cast<Eigen::Index>(un + c));

@@ -1,5 +1,7 @@
 // The linear solves of the transient solver (cfd/solver/linear.hpp): ILU(0) + BiCGSTAB with the
 // sparse LU fallback, checked against exact solutions and the direct solver.
+#include <limits>
+
 #include <gtest/gtest.h>
 
 #include <Eigen/SparseLU>
@@ -190,6 +192,36 @@ TEST(SparsityCache, StreamingBuildAssemblesAgainWhenThePositionsDepart) {
   more.emplace_back(2, 2, 1.0);
   EXPECT_EQ(assemble(more), dense(more, 3));
   EXPECT_EQ(passes, 2);
+}
+
+// A second first guess (the two-fluid solver's x^n beside its extrapolation): the one with the
+// smaller residual is taken, and a non-finite guess loses to a finite one.
+TEST(LinearSolver, TakesTheFirstGuessWithTheSmallerResidual) {
+  const RowMatrix A = convection_diffusion(30, 1.0, 3.0);
+  const auto n = A.rows();
+  const Eigen::VectorXd exact = Eigen::VectorXd::LinSpaced(n, -1.0, 2.0), b = A * exact;
+  LinearSolver ls;
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(n), other = exact;
+  ASSERT_TRUE(ls.solve(A, b, x, &other));
+  EXPECT_TRUE(ls.used_other());
+  EXPECT_EQ(ls.iterations(), 0);  // the exact guess: solved before the first iteration
+  EXPECT_EQ(x, exact);
+  x = exact;
+  other.setZero();
+  ASSERT_TRUE(ls.solve(A, b, x, &other));
+  EXPECT_FALSE(ls.used_other());
+  EXPECT_EQ(ls.iterations(), 0);
+  // the zero guess needs iterations; a non-finite first guess loses to it
+  x.setConstant(std::numeric_limits<double>::quiet_NaN());
+  ASSERT_TRUE(ls.solve(A, b, x, &other));
+  EXPECT_TRUE(ls.used_other());
+  EXPECT_GT(ls.iterations(), 3);
+  EXPECT_LT((x - exact).norm() / exact.norm(), 1e-5);
+  // a guess of another size is ignored
+  x.setZero();
+  const Eigen::VectorXd shorter = Eigen::VectorXd::Zero(n - 1);
+  ASSERT_TRUE(ls.solve(A, b, x, &shorter));
+  EXPECT_FALSE(ls.used_other());
 }
 
 }  // namespace
