@@ -112,9 +112,8 @@ void LinearSolver::precondition(const RowMatrix& A, Eigen::VectorXd& x) {
 }
 
 // Right-preconditioned BiCGSTAB (van der Vorst 1992) with a restart when r0 . r vanishes.
-bool LinearSolver::bicgstab(const RowMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x) {
-  const bool ready = residual_ready_;  // r_ = b - A x already (solve's choice of guess): this call only
-  residual_ready_ = false;
+// `residual`: r_ holds b - A x already (solve's choice of the first guess).
+bool LinearSolver::bicgstab(const RowMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x, bool residual) {
   const auto n = A.rows();
   const double bb = b.squaredNorm();
   if (bb == 0.0) {
@@ -122,7 +121,7 @@ bool LinearSolver::bicgstab(const RowMatrix& A, const Eigen::VectorXd& b, Eigen:
     return true;
   }
   const double tol2 = tolerance * tolerance * bb;
-  if (!ready) {
+  if (!residual) {
     spmv(A, x, r_);
     r_ = b - r_;
   }
@@ -175,13 +174,13 @@ bool LinearSolver::bicgstab(const RowMatrix& A, const Eigen::VectorXd& b, Eigen:
 bool LinearSolver::solve(const RowMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x, const Eigen::VectorXd* other) {
   iterations_ = mg_iterations_ = 0;
   direct_ = fallback_ = other_ = false;
-  residual_ready_ = false;
   if (!A.isCompressed()) {
     RowMatrix c = A;
     c.makeCompressed();
     return solve(c, b, x, other);
   }
   if (x.size() != A.rows()) x.setZero(A.rows());
+  bool residual = false;  // r_ = b - A x for the first guess x
   if (other && other->size() == x.size()) {
     // the guess with the smaller residual (a non-finite one loses)
     spmv(A, x, r_);
@@ -194,14 +193,15 @@ bool LinearSolver::solve(const RowMatrix& A, const Eigen::VectorXd& b, Eigen::Ve
       r_.swap(t_);
       other_ = true;
     }
-    residual_ready_ = method != Method::amg;  // (BoomerAMG's solve takes x alone)
+    residual = true;
   }
   guess_ = x;
   if (method == Method::pfmg) {
     if (!pfmg_ || pfmg_->blocks() != blocks) pfmg_ = std::make_unique<StructBlockPreconditioner>(blocks);
     if (pfmg_->size() != A.rows()) throw std::invalid_argument("LinearSolver: the pfmg blocks do not tile the system");
     use_pfmg_ = pfmg_->setup(A);
-    const bool ok = use_pfmg_ && bicgstab(A, b, x);
+    const bool ok = use_pfmg_ && bicgstab(A, b, x, residual);
+    residual = residual && !use_pfmg_;  // (a bicgstab that ran has left r_ its own)
     use_pfmg_ = false;
     if (ok) return true;
     fallback_ = true;
@@ -221,7 +221,7 @@ bool LinearSolver::solve(const RowMatrix& A, const Eigen::VectorXd& b, Eigen::Ve
     fallback_ = true;
     x = guess_;
   }
-  const bool ilu = ilu_.factorize(A) && bicgstab(A, b, x);
+  const bool ilu = ilu_.factorize(A) && bicgstab(A, b, x, residual);  // (x = guess_ again after a multigrid's failure)
   if (fallback_) iterations_ += method == Method::amg ? amg_->iterations() : mg_iterations_;  // the failed multigrid's iterations count too
   if (ilu) return true;
   x = guess_;

@@ -89,7 +89,7 @@ class LinearSolver {
   [[nodiscard]] const Ilu0& preconditioner() const { return ilu_; }
 
  private:
-  bool bicgstab(const RowMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x);
+  bool bicgstab(const RowMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x, bool residual);
   void precondition(const RowMatrix& A, Eigen::VectorXd& x);
   Ilu0 ilu_;
   std::unique_ptr<AmgSolver> amg_;
@@ -98,7 +98,6 @@ class LinearSolver {
   Eigen::VectorXd r_, r0_, p_, v_, y_, s_, z_, t_, guess_;
   int iterations_ = 0, mg_iterations_ = 0;  // (the latter: a failed pfmg solve's)
   bool direct_ = false, fallback_ = false, other_ = false;
-  bool residual_ready_ = false;  // r_ holds b - A x for the next bicgstab's x (solve's choice of guess)
 };
 
 }  // namespace hsgsim::cfd

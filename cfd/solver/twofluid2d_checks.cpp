@@ -1,7 +1,7 @@
 //! \file cfd/solver/twofluid2d_checks.cpp
 //! Stage 7 of TwoFluid2D::advance: the new state checked (Theta > 0 and finite, w_s, p and
-//! the fluxes finite: TwoFluidFailure naming the cell or face), the time, the last step's fields (BDF2, the guesses)
-//! and the step's report (twofluid2d.hpp).
+//! the fluxes finite: TwoFluidFailure naming the cell or face), the time, the last step's
+//! fields (for BDF2 and the first guesses) and the step's report (twofluid2d.hpp).
 #include "cfd/solver/twofluid2d_stages.hpp"
 
 #include <algorithm>

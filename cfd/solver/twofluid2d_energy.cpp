@@ -158,12 +158,7 @@ void solve_energy_stage(StepContext& C) {
     // still not positive the sparse LU solves it exactly (counted)
     if (th.minCoeff() <= 0.0 && C.sp.velocity_solver != LinearSolver::Method::ilu) {
       LinearSolver& ls = W.energy_solver;
-      struct Restore {  // the tolerance back however the solve ends
-        LinearSolver& ls;
-        double tol;
-        ~Restore() { ls.tolerance = tol; }
-      } restore{ls, ls.tolerance};
-      ls.tolerance = 1e-4 * restore.tol;
+      ls.tolerance = 1e-4 * C.sp.linear_tolerance;  // (TwoFluid2D::advance sets it back for the next step)
       if (!solve_system(ls, A, W.eb, th, rep, C.sp.velocity_solver, cells)) throw singular();
     }
     if (th.minCoeff() <= 0.0) {

@@ -157,13 +157,15 @@ void solve_momentum_phase(StepContext& C, int k, StepReport& rep) {
   P.x_last.resize(P.b.size());
   for (int j = 0; j < ny; ++j)
     for (int i = 1; i < nx; ++i) {
-      P.x(j * (nx - 1) + i - 1) = C.guess(u0, u1, G.ux(i, j));
-      P.x_last(j * (nx - 1) + i - 1) = u0[G.ux(i, j)];
+      const int row = j * (nx - 1) + i - 1;
+      P.x(row) = C.guess(u0, u1, G.ux(i, j));
+      P.x_last(row) = u0[G.ux(i, j)];
     }
   for (int j = 1; j < ny; ++j)
     for (int i = 0; i < nx; ++i) {
-      P.x((nx - 1) * ny + (j - 1) * nx + i) = C.guess(v0, v1, G.vy(i, j));
-      P.x_last((nx - 1) * ny + (j - 1) * nx + i) = v0[G.vy(i, j)];
+      const int row = (nx - 1) * ny + (j - 1) * nx + i;
+      P.x(row) = C.guess(v0, v1, G.vy(i, j));
+      P.x_last(row) = v0[G.vy(i, j)];
     }
   // pfmg: the solids' u and v faces by multigrid, in turn; the gas' system (inertia and
   // drag against a tiny viscosity: one or two ILU iterations) by ILU

@@ -191,8 +191,7 @@ void correct_pressure(StepContext& C) {
   for (std::size_t c = 0; c < un; ++c) s.p[c] = o.p[c] + pc(static_cast<Eigen::Index>(c));
   // corrected velocities and fluxes (the total volume flux of each face is kept; the solids
   // part is re-evaluated upwind of the corrected solids velocity); a row of faces each
-  C.for_rows(
-      [&](int j) {
+  C.for_rows([&](int j) {
     for (int i = 1; i < nx; ++i) {
       const std::size_t f = G.ux(i, j);
       const double Gp = (pc(g.cell(i, j)) - pc(g.cell(i - 1, j))) / (g.xc(i) - g.xc(i - 1));
@@ -212,8 +211,7 @@ void correct_pressure(StepContext& C) {
       s.flux_s[f] = face_alpha(G, a1, 1, i, j, vs[fv] > 0.0, amax, band) * vs[fv] * g.area_y(i, j);
       s.flux_g[f] = total - s.flux_s[f];
     }
-      },
-      StepContext::kLightLoopCells);
+  }, StepContext::kLightLoopCells);
   if (open_top)
     for (int i = 0; i < nx; ++i) {
       const std::size_t fv = G.vy(i, ny), f = off + fv;
