@@ -87,22 +87,40 @@ bool Ilu0::factorize(const RowMatrix& A) {
     if (val[d] == 0.0 || !std::isfinite(val[d])) return false;
     inv_diag_[static_cast<std::size_t>(i)] = 1.0 / val[d];
   }
+  // U's rows scaled by 1 / U's diagonal, for the back substitution (after the elimination,
+  // which reads U as it is)
+  for (Eigen::Index i = 0; i < n_; ++i)
+    for (int p = diag_[static_cast<std::size_t>(i)] + 1; p < outer_[static_cast<std::size_t>(i) + 1]; ++p) val[p] *= inv_diag_[static_cast<std::size_t>(i)];
   return true;
 }
 
+// Each row's entry next to the diagonal (column i - 1 below it, i + 1 above), where it has one,
+// is taken last and from a register: the value just computed. That dependence from row to row
+// is then one multiply and one subtraction long (not a store, its reload and the row's other
+// terms), the latency that bounds a triangular solve.
 void Ilu0::solve_in_place(Eigen::VectorXd& x) const {
   const double* val = val_.data();
   const int* inner = inner_.data();
-  for (Eigen::Index i = 0; i < n_; ++i) {
-    double s = x(i);
-    for (int p = outer_[static_cast<std::size_t>(i)]; p < diag_[static_cast<std::size_t>(i)]; ++p) s -= val[p] * x(inner[p]);
-    x(i) = s;
+  const int* outer = outer_.data();
+  const int* diag = diag_.data();
+  double* y = x.data();
+  const auto n = static_cast<int>(n_);
+  double last = 0.0;  // the value of the row before
+  for (int i = 0; i < n; ++i) {
+    const int b = outer[i], d = diag[i];
+    const bool next = d > b && inner[d - 1] == i - 1;
+    double s = y[i];
+    for (int p = b; p < d - (next ? 1 : 0); ++p) s -= val[p] * y[inner[p]];
+    if (next) s -= val[d - 1] * last;
+    y[i] = last = s;
   }
-  for (Eigen::Index i = n_ - 1; i >= 0; --i) {
-    const int d = diag_[static_cast<std::size_t>(i)];
-    double s = x(i);
-    for (int p = d + 1; p < outer_[static_cast<std::size_t>(i) + 1]; ++p) s -= val[p] * x(inner[p]);
-    x(i) = s * inv_diag_[static_cast<std::size_t>(i)];
+  for (int i = n - 1; i >= 0; --i) {
+    const int d = diag[i], e = outer[i + 1];
+    const bool next = d + 1 < e && inner[d + 1] == i + 1;
+    double s = y[i] * inv_diag_[static_cast<std::size_t>(i)];
+    for (int p = d + (next ? 2 : 1); p < e; ++p) s -= val[p] * y[inner[p]];
+    if (next) s -= val[d + 1] * last;
+    y[i] = last = s;
   }
 }
 

@@ -42,7 +42,7 @@ class Ilu0 {
   void analyse(const RowMatrix& A);
   Eigen::Index n_ = -1;
   std::vector<int> outer_, inner_, diag_;
-  std::vector<double> val_, inv_diag_;  // the factors; 1 / U's diagonal
+  std::vector<double> val_, inv_diag_;  // the factors (L; U, its diagonal and, scaled by 1 / its diagonal, the rest); 1 / U's diagonal
   // per lower-triangle entry p of the pattern, its updates val[at] -= val[p] val[q]:
   // the pairs (at, q) from upd_[first_[p]] to upd_[first_[p + 1]] (first_ over all nnz)
   std::vector<int> first_;

@@ -1,5 +1,7 @@
 #include "cfd/solver/momentum2d.hpp"
 
+#include <array>
+#include <bit>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -10,22 +12,37 @@
 namespace hsgsim::cfd {
 
 namespace {
-// An affine form sum a_k x_k + c over the unknowns (at most 40 terms, repeats allowed): one
-// row's balance built with the same formulas as the residual, giving its matrix row.
+// An affine form sum a_k x_k + c over the unknowns: one row's balance built with the same
+// formulas as the residual, giving its matrix row. Its unknowns lie within one location of the
+// row's own (i0, j0) in each component's grid (u: x-edges and rows, v: columns and y-edges), so
+// each term is summed, in the order it comes, into one of 2 x 3 x 3 places: (component, j - j0,
+// i - i0). The places come in the order of the unknowns' numbering (u before v, then by row, then
+// by column), so a row's entries go out merged and sorted, each column once.
 struct Lin {
-  int n = 0;
-  std::array<int, 40> k{};
-  std::array<double, 40> a{};
+  static constexpr int kPlaces = 18;
+  int i0 = 0, j0 = 0;
+  unsigned used = 0;  // a bit a place
+  std::array<int, kPlaces> k{};
+  std::array<double, kPlaces> a{};
   double c = 0.0;
-  void reset() {  // (the arrays are not cleared: only the first n entries count)
-    n = 0;
+  void reset(int i, int j) {
+    i0 = i;
+    j0 = j;
+    used = 0;
     c = 0.0;
   }
-  void push(int idx, double coef) {
-    if (n == 40) throw std::logic_error("momentum: affine form overflow");
-    k[static_cast<std::size_t>(n)] = idx;
-    a[static_cast<std::size_t>(n)] = coef;
-    ++n;
+  void push(bool is_u, int i, int j, int idx, double coef) {
+    const int di = i - i0 + 1, dj = j - j0 + 1;
+    if (di < 0 || di > 2 || dj < 0 || dj > 2) throw std::logic_error("momentum: a term beyond the row's neighbours");
+    const int at = (is_u ? 0 : 9) + 3 * dj + di;
+    const unsigned bit = 1u << at;
+    if (used & bit) {
+      a[static_cast<std::size_t>(at)] += coef;
+    } else {
+      used |= bit;
+      k[static_cast<std::size_t>(at)] = idx;
+      a[static_cast<std::size_t>(at)] = coef;
+    }
   }
 };
 class Operator {
@@ -220,12 +237,12 @@ class Operator {
     Lin r;  // the row being built
     auto addU = [&](int i, int j, double f) {
       const int k = index(true, i, j);
-      if (k >= 0) r.push(k, f);
+      if (k >= 0) r.push(true, i, j, k, f);
       else r.c += f * U_[ui(i, j)];
     };
     auto addV = [&](int i, int j, double f) {
       const int k = index(false, i, j);
-      if (k >= 0) r.push(k, f);
+      if (k >= 0) r.push(false, i, j, k, f);
       else r.c += f * V_[vi(i, j)];
     };
     auto addDiv = [&](int i, int j, double f) {
@@ -289,7 +306,10 @@ class Operator {
     auto area_z = [&](double r0, double r1) { return axi_ ? pi * (r1 * r1 - r0 * r0) : (r1 - r0) * depth; };
     b.resize(unknowns());
     auto emit = [&](int row) {
-      for (int t = 0; t < r.n; ++t) sink(row, r.k[static_cast<std::size_t>(t)], r.a[static_cast<std::size_t>(t)]);
+      for (unsigned m = r.used; m != 0; m &= m - 1) {  // the places used, in order
+        const auto at = static_cast<std::size_t>(std::countr_zero(m));
+        sink(row, r.k[at], r.a[at]);
+      }
       b(row) = -r.c;
     };
     for (int j = 0; j < ny_; ++j)
@@ -297,7 +317,7 @@ class Operator {
         const double xw = g_.xc(i - 1), xe = g_.xc(i), rf = xf[static_cast<std::size_t>(i)];
         const double dy = yf[static_cast<std::size_t>(j) + 1] - yf[static_cast<std::size_t>(j)];
         const double Az = area_z(xw, xe), Vol = Az * dy;
-        r.reset();
+        r.reset(i, j);
         addSxx(i, j, area_r(xe, dy));
         addSxx(i - 1, j, -area_r(xw, dy));
         addShear(i, j + 1, Az);
@@ -310,7 +330,7 @@ class Operator {
         }
         const int k = j * (nx_ - 1) + (i - 1);
         r.c += rhs_[static_cast<std::size_t>(k)];
-        if (!p_.diag_u.empty()) r.push(k, -p_.diag_u[ui(i, j)]);
+        if (!p_.diag_u.empty()) r.push(true, i, j, k, -p_.diag_u[ui(i, j)]);
         emit(k);
       }
     for (int j = 1; j < ny_; ++j)
@@ -318,14 +338,14 @@ class Operator {
         const double ys = g_.yc(j - 1), yn = g_.yc(j);
         const double x0 = xf[static_cast<std::size_t>(i)], x1 = xf[static_cast<std::size_t>(i) + 1];
         const double Az = area_z(x0, x1);
-        r.reset();
+        r.reset(i, j);
         addSyy(i, j, Az);
         addSyy(i, j - 1, -Az);
         addShear(i + 1, j, area_r(x1, yn - ys));
         addShear(i, j, -area_r(x0, yn - ys));
         const int k = nu_ + (j - 1) * nx_ + i;
         r.c += rhs_[static_cast<std::size_t>(k)];
-        if (!p_.diag_v.empty()) r.push(k, -p_.diag_v[vi(i, j)]);
+        if (!p_.diag_v.empty()) r.push(false, i, j, k, -p_.diag_v[vi(i, j)]);
         emit(k);
       }
   }
