@@ -10,8 +10,7 @@
 namespace hsgsim::cfd {
 
 namespace {
-// The terms of the system to sink(row, column, value) (repeats summed by the receiver) and
-// its right side into b.
+// The terms of the system to sink(row, column, value) and its right side into b.
 template <class Sink> void energy_terms(const EnergyAssembly2D& e, Sink&& add, Eigen::VectorXd& b) {
   if (!e.grid) throw std::invalid_argument("energy: a grid is required");
   const Grid2D& g = *e.grid;
@@ -25,42 +24,60 @@ template <class Sink> void energy_terms(const EnergyAssembly2D& e, Sink&& add, E
   const auto& yf = g.y_edges();
   const bool axis = g.geometry() == Geometry2D::axisymmetric && xf.front() == 0.0;
   b = Eigen::Map<const Eigen::VectorXd>(e.rhs.data(), n);
-  for (int c = 0; c < n; ++c) add(c, c, e.diag[static_cast<std::size_t>(c)]);
-  auto face = [&](int P, int N, double C, double area, double dist) {
-    const double kf = 0.5 * (e.kappa[static_cast<std::size_t>(P)] + e.kappa[static_cast<std::size_t>(N)]) * area / dist;
-    add(P, P, kf);
-    add(N, N, kf);
-    add(P, N, -kf);
-    add(N, P, -kf);
-    // upwind, both directions always emitted (one of them 0): the pattern does not depend on
-    // the flux signs
-    const double cp = std::max(C, 0.0), cm = std::max(-C, 0.0);
-    add(P, P, cp);
-    add(N, P, -cp);
-    add(N, N, cm);
-    add(P, N, -cm);
+  // Row by row, each row's entries in the order of its columns (c - nx, c - 1, c, c + 1,
+  // c + nx), each once. A face between cells P < N with conduction kf and convection C (along
+  // +x / +y; upwind, both directions always emitted, one of them 0, so that the pattern does
+  // not depend on the flux signs) gives row P kf + max(C, 0) on the diagonal and -kf - max(-C, 0)
+  // at N, row N kf + max(-C, 0) and -kf - max(C, 0) at P. The diagonal sums diag_c, then the
+  // faces west, east, south, north, then the walls west, east, south, north. Each face is
+  // evaluated once: the x-face between two cells carried along the row, the y-faces of the
+  // row above kept for it.
+  struct Face {
+    double kf = 0.0, cp = 0.0, cm = 0.0;
   };
   auto conv = [&](std::size_t f) { return e.convection.empty() ? 0.0 : e.convection[f]; };
-  for (int j = 0; j < ny; ++j)
-    for (int i = 1; i < nx; ++i)
-      face(g.cell(i - 1, j), g.cell(i, j), conv(static_cast<std::size_t>(j * (nx + 1) + i)), g.area_x(i, j), g.xc(i) - g.xc(i - 1));
-  for (int j = 1; j < ny; ++j)
-    for (int i = 0; i < nx; ++i)
-      face(g.cell(i, j - 1), g.cell(i, j), conv(nxf + static_cast<std::size_t>(j * nx + i)), g.area_y(i, j), g.yc(j) - g.yc(j - 1));
-  if (e.wall_theta) {
-    auto wall = [&](int c, double area, double dist, double tw) {
-      const double k = e.kappa[static_cast<std::size_t>(c)] * area / dist;
-      add(c, c, k);
-      b(c) += k * tw;
-    };
-    for (int j = 0; j < ny; ++j) {
-      if (!axis) wall(g.cell(0, j), g.area_x(0, j), g.xc(0) - xf.front(), e.wall_theta(xf.front(), g.yc(j)));
-      wall(g.cell(nx - 1, j), g.area_x(nx, j), xf.back() - g.xc(nx - 1), e.wall_theta(xf.back(), g.yc(j)));
-    }
+  auto face = [&](int P, int N, double C, double area, double dist) {
+    return Face{0.5 * (e.kappa[static_cast<std::size_t>(P)] + e.kappa[static_cast<std::size_t>(N)]) * area / dist, std::max(C, 0.0), std::max(-C, 0.0)};
+  };
+  auto x_face = [&](int i, int j) {  // between cells (i - 1, j) and (i, j)
+    return face(g.cell(i - 1, j), g.cell(i, j), conv(static_cast<std::size_t>(j * (nx + 1) + i)), g.area_x(i, j), g.xc(i) - g.xc(i - 1));
+  };
+  auto y_face = [&](int i, int j) {  // between cells (i, j - 1) and (i, j)
+    return face(g.cell(i, j - 1), g.cell(i, j), conv(nxf + static_cast<std::size_t>(j * nx + i)), g.area_y(i, j), g.yc(j) - g.yc(j - 1));
+  };
+  auto wall = [&](int c, double area, double dist, double tw, double& diag) {
+    const double k = e.kappa[static_cast<std::size_t>(c)] * area / dist;
+    diag += k;
+    b(c) += k * tw;
+  };
+  std::vector<Face> below(static_cast<std::size_t>(nx)), above(static_cast<std::size_t>(nx));  // the y-faces under and over the row
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) above[static_cast<std::size_t>(i)] = j + 1 < ny ? y_face(i, j + 1) : Face{};
+    Face west;  // the x-face left of cell i
     for (int i = 0; i < nx; ++i) {
-      wall(g.cell(i, 0), g.area_y(i, 0), g.yc(0) - yf.front(), e.wall_theta(g.xc(i), yf.front()));
-      wall(g.cell(i, ny - 1), g.area_y(i, ny), yf.back() - g.yc(ny - 1), e.wall_theta(g.xc(i), yf.back()));
+      const int c = g.cell(i, j);
+      const Face east = i + 1 < nx ? x_face(i + 1, j) : Face{};
+      const Face& south = below[static_cast<std::size_t>(i)];
+      const Face& north = above[static_cast<std::size_t>(i)];
+      double diag = e.diag[static_cast<std::size_t>(c)];
+      if (i > 0) diag += west.kf, diag += west.cm;
+      if (i + 1 < nx) diag += east.kf, diag += east.cp;
+      if (j > 0) diag += south.kf, diag += south.cm;
+      if (j + 1 < ny) diag += north.kf, diag += north.cp;
+      if (e.wall_theta) {
+        if (i == 0 && !axis) wall(c, g.area_x(0, j), g.xc(0) - xf.front(), e.wall_theta(xf.front(), g.yc(j)), diag);
+        if (i == nx - 1) wall(c, g.area_x(nx, j), xf.back() - g.xc(nx - 1), e.wall_theta(xf.back(), g.yc(j)), diag);
+        if (j == 0) wall(c, g.area_y(i, 0), g.yc(0) - yf.front(), e.wall_theta(g.xc(i), yf.front()), diag);
+        if (j == ny - 1) wall(c, g.area_y(i, ny), yf.back() - g.yc(ny - 1), e.wall_theta(g.xc(i), yf.back()), diag);
+      }
+      if (j > 0) add(c, c - nx, -south.kf - south.cp);
+      if (i > 0) add(c, c - 1, -west.kf - west.cp);
+      add(c, c, diag);
+      if (i + 1 < nx) add(c, c + 1, -east.kf - east.cm);
+      if (j + 1 < ny) add(c, c + nx, -north.kf - north.cm);
+      west = east;
     }
+    std::swap(below, above);
   }
 }
 }  // namespace

@@ -76,16 +76,30 @@ bool Ilu0::factorize(const RowMatrix& A) {
   double* val = val_.data();
   const int* first = first_.data();
   const std::array<int, 2>* upd = upd_.data();
-  for (Eigen::Index i = 0; i < n_; ++i) {
+  const int* outer = outer_.data();
+  const int* inner = inner_.data();
+  double* inv = inv_diag_.data();
+  // The row's pivot is updated in a register and the last row's 1 / pivot taken from one: the
+  // dependence from row to row (through the entry left of the diagonal) is then its multiply,
+  // the update's multiply and subtraction, and the division, not their stores and reloads.
+  double last_inv = 0.0;
+  for (int i = 0; i < static_cast<int>(n_); ++i) {
     const int d = diag_[static_cast<std::size_t>(i)];
     if (d < 0) return false;
-    for (int p = outer_[static_cast<std::size_t>(i)]; p < d; ++p) {
-      const double l = val[p] * inv_diag_[static_cast<std::size_t>(inner_[static_cast<std::size_t>(p)])];
+    double pivot = val[d];
+    for (int p = outer[i]; p < d; ++p) {
+      const int k = inner[p];
+      const double l = val[p] * (k == i - 1 ? last_inv : inv[k]);
       val[p] = l;
-      for (int u = first[p]; u < first[p + 1]; ++u) val[upd[u][0]] -= l * val[upd[u][1]];
+      for (int u = first[p]; u < first[p + 1]; ++u) {
+        const int at = upd[u][0];
+        if (at == d) pivot -= l * val[upd[u][1]];
+        else val[at] -= l * val[upd[u][1]];
+      }
     }
-    if (val[d] == 0.0 || !std::isfinite(val[d])) return false;
-    inv_diag_[static_cast<std::size_t>(i)] = 1.0 / val[d];
+    val[d] = pivot;
+    if (pivot == 0.0 || !std::isfinite(pivot)) return false;
+    inv[i] = last_inv = 1.0 / pivot;
   }
   // U's rows scaled by 1 / U's diagonal, for the back substitution (after the elimination,
   // which reads U as it is)
