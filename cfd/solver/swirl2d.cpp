@@ -16,7 +16,7 @@ SwirlOperator swirl_viscous(const SwirlProblem2D& p, int offset) {
   return op;
 }
 
-void swirl_viscous(const SwirlProblem2D& p, int offset, SwirlOperator& op, bool append) {
+void swirl_faces(const SwirlProblem2D& p, SwirlFaces& f) {
   if (!p.grid || !p.wall_w) throw std::invalid_argument("swirl: grid and wall_w are required");
   const Grid2D& g = *p.grid;
   const int nx = g.nx(), ny = g.ny(), n = g.cells();
@@ -53,33 +53,24 @@ void swirl_viscous(const SwirlProblem2D& p, int offset, SwirlOperator& op, bool 
     const auto& v = p.wall_mu[static_cast<std::size_t>(s)];
     return v.empty() ? mu(c) : v[static_cast<std::size_t>(k)];
   };
-  auto& T = op.triplets;
-  if (!append) T.clear();
-  T.reserve(T.size() + static_cast<std::size_t>(5 * n));
-  op.b.setZero(n);
-  op.walls.clear();
-  auto add = [&](int r, int c, double v) { T.emplace_back(r + offset, c + offset, v); };
-  // Each cell's row: sum of face torques (as coefficients of w) = b.
-  // r-face between cells a (inside) and c (outside) at radius rf, distance d:
-  //   tau_rt = mu_f rf (w_c/r_c - w_a/r_a)/d; torque = rf tau A (outward from a)
-  auto r_face = [&](int a, int c, double ra, double rc, double rf, double d, double area, double muf) {
-    const double k = R(rf) * muf * (axi ? rf : 1.0) * area / d;
-    const double ca = axi ? k / ra : k, cc = axi ? k / rc : k;
-    add(a, c, cc);
-    add(a, a, -ca);
-    add(c, a, ca);
-    add(c, c, -cc);
-  };
+  f.to_inner.assign(static_cast<std::size_t>((nx + 1) * ny), 0.0);
+  f.to_outer.assign(f.to_inner.size(), 0.0);
+  f.z.assign(static_cast<std::size_t>(nx * (ny + 1)), 0.0);
+  for (int s = 0; s < 4; ++s) f.wall[static_cast<std::size_t>(s)].assign(s == 0 && axis ? 0 : static_cast<std::size_t>(s < 2 ? ny : nx), 0.0);
+  f.b.setZero(n);
+  f.walls.clear();
   auto harmonic = [](double a, double c) { return 2.0 * a * c / (a + c); };
   const bool faces = !p.mu_x.empty();
-  auto mu_rf = [&](int i, int j, int a, int c) {
-    return faces ? p.mu_x[static_cast<std::size_t>(j * (nx + 1) + i)] : harmonic(mu(a), mu(c));
-  };
-  auto mu_zf = [&](int i, int j, int a, int c) { return faces ? p.mu_y[static_cast<std::size_t>(j * nx + i)] : harmonic(mu(a), mu(c)); };
   for (int j = 0; j < ny; ++j) {
+    // r-face between cells a (inside) and c (outside) at radius rf, distance d:
+    //   tau_rt = mu_f rf (w_c/r_c - w_a/r_a)/d; torque = rf tau A (outward from a)
     for (int i = 1; i < nx; ++i) {
       const int a = g.cell(i - 1, j), c = g.cell(i, j);
-      r_face(a, c, g.xc(i - 1), g.xc(i), xf[static_cast<std::size_t>(i)], g.xc(i) - g.xc(i - 1), g.area_x(i, j), mu_rf(i, j, a, c));
+      const double rf = xf[static_cast<std::size_t>(i)], muf = faces ? p.mu_x[static_cast<std::size_t>(j * (nx + 1) + i)] : harmonic(mu(a), mu(c));
+      const double k = R(rf) * muf * (axi ? rf : 1.0) * g.area_x(i, j) / (g.xc(i) - g.xc(i - 1));
+      const auto at = static_cast<std::size_t>(j * (nx + 1) + i);
+      f.to_inner[at] = axi ? k / g.xc(i - 1) : k;
+      f.to_outer[at] = axi ? k / g.xc(i) : k;
     }
     // west wall (not on the axis) and east wall: w_wall at the face, half a cell away
     auto wall_r = [&](Side side, int i_cell, int i_face, double rf, double dist) {
@@ -89,9 +80,9 @@ void swirl_viscous(const SwirlProblem2D& p, int offset, SwirlOperator& op, bool 
       const double k = R(rf) * wall_mu(side, j, a) * (axi ? rf : 1.0) * g.area_x(i_face, j) / dist;
       // torque on the cell from the wall = k (w_w/r_w - w_a/r_a) (Cartesian: k (w_w - w_a))
       const double ca = axi ? k / ra : k, cw = axi ? k / rf : k;
-      add(a, a, -ca);
-      op.b(a) -= cw * ww;
-      op.walls.push_back({side, a, -ca, cw * ww});
+      f.wall[static_cast<std::size_t>(side)][static_cast<std::size_t>(j)] = -ca;
+      f.b(a) -= cw * ww;
+      f.walls.push_back({side, a, -ca, cw * ww});
     };
     if (!axis) wall_r(Side::west, 0, 0, xf.front(), g.xc(0) - xf.front());
     wall_r(Side::east, nx - 1, nx, xf.back(), xf.back() - g.xc(nx - 1));
@@ -100,23 +91,58 @@ void swirl_viscous(const SwirlProblem2D& p, int offset, SwirlOperator& op, bool 
     const double rc = g.xc(i);
     for (int j = 1; j < ny; ++j) {
       const int a = g.cell(i, j - 1), c = g.cell(i, j);
-      const double k = R(rc) * mu_zf(i, j, a, c) * g.area_y(i, j) / (g.yc(j) - g.yc(j - 1));
-      add(a, c, k);
-      add(a, a, -k);
-      add(c, a, k);
-      add(c, c, -k);
+      const double muf = faces ? p.mu_y[static_cast<std::size_t>(j * nx + i)] : harmonic(mu(a), mu(c));
+      f.z[static_cast<std::size_t>(j * nx + i)] = R(rc) * muf * g.area_y(i, j) / (g.yc(j) - g.yc(j - 1));
     }
     auto wall_z = [&](Side side, int j_cell, int j_face, double zf, double dist) {
       const int a = g.cell(i, j_cell);
       const double ww = p.wall_w(rc, zf);
       const double k = R(rc) * wall_mu(side, i, a) * g.area_y(i, j_face) / dist;
-      add(a, a, -k);
-      op.b(a) -= k * ww;
-      op.walls.push_back({side, a, -k, k * ww});
+      f.wall[static_cast<std::size_t>(side)][static_cast<std::size_t>(i)] = -k;
+      f.b(a) -= k * ww;
+      f.walls.push_back({side, a, -k, k * ww});
     };
     wall_z(Side::south, 0, 0, yf.front(), g.yc(0) - yf.front());
     wall_z(Side::north, ny - 1, ny, yf.back(), yf.back() - g.yc(ny - 1));
   }
+}
+
+void swirl_viscous(const SwirlProblem2D& p, int offset, SwirlOperator& op, bool append) {
+  SwirlFaces f;
+  swirl_faces(p, f);
+  const Grid2D& g = *p.grid;
+  const int nx = g.nx(), ny = g.ny();
+  auto& T = op.triplets;
+  if (!append) T.clear();
+  T.reserve(T.size() + static_cast<std::size_t>(5 * g.cells()));
+  auto add = [&](int r, int c, double v) { T.emplace_back(r + offset, c + offset, v); };
+  // each cell's row: sum of face torques (as coefficients of w) = b
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 1; i < nx; ++i) {
+      const int a = g.cell(i - 1, j), c = g.cell(i, j);
+      const auto at = static_cast<std::size_t>(j * (nx + 1) + i);
+      add(a, c, f.to_outer[at]);
+      add(a, a, -f.to_inner[at]);
+      add(c, a, f.to_inner[at]);
+      add(c, c, -f.to_outer[at]);
+    }
+    if (!f.wall[0].empty()) add(g.cell(0, j), g.cell(0, j), f.wall[0][static_cast<std::size_t>(j)]);
+    add(g.cell(nx - 1, j), g.cell(nx - 1, j), f.wall[1][static_cast<std::size_t>(j)]);
+  }
+  for (int i = 0; i < nx; ++i) {
+    for (int j = 1; j < ny; ++j) {
+      const int a = g.cell(i, j - 1), c = g.cell(i, j);
+      const double k = f.z[static_cast<std::size_t>(j * nx + i)];
+      add(a, c, k);
+      add(a, a, -k);
+      add(c, a, k);
+      add(c, c, -k);
+    }
+    add(g.cell(i, 0), g.cell(i, 0), f.wall[2][static_cast<std::size_t>(i)]);
+    add(g.cell(i, ny - 1), g.cell(i, ny - 1), f.wall[3][static_cast<std::size_t>(i)]);
+  }
+  op.b = std::move(f.b);
+  op.walls = std::move(f.walls);
 }
 
 SwirlSolution solve_swirl(const SwirlProblem2D& p) {

@@ -16,9 +16,10 @@
 //! with the half cell gives mu_wall = mu / (1 + mu / (c d)); free slip mu_wall = 0); on the
 //! axis w = 0 is implied and there is no face. Linear in w: one sparse solve.
 //!
-//! swirl_viscous() gives the assembled operator (rows: torque balances, A w = b) for the
-//! transient solver to add inertia, drag and convection to; solve_swirl() is the steady
-//! problem the manufactured-solution test verifies.
+//! swirl_faces() gives the operator face by face, for the transient solver to assemble row by
+//! row with its inertia, drag and convection; swirl_viscous() the assembled operator (rows:
+//! torque balances, A w = b); solve_swirl() is the steady problem the manufactured-solution test
+//! verifies.
 
 #include <array>
 #include <functional>
@@ -50,6 +51,25 @@ struct SwirlWallTerm {
   int cell;
   double k_cell, k_wall;
 };
+
+//! The viscous operator face by face (swirl_faces): the torque each face puts on its cells.
+//! An interior r-face between the inner cell a = (i - 1, j) and the outer c = (i, j) puts
+//! to_outer w_c - to_inner w_a on a and the opposite on c (axisymmetric k / r_c and k / r_a,
+//! Cartesian both k: the torque rf tau_rt A); a z-face between the cell below a = (i, j - 1) and
+//! above c = (i, j) puts z (w_c - w_a) on a and the opposite on c; a wall face k_cell w + k_wall
+//! on its cell (walls, and per side the k_cell).
+struct SwirlFaces {
+  std::vector<double> to_inner, to_outer;  //!< r-faces, (nx + 1) x ny at j (nx + 1) + i (i = 1 .. nx - 1 set)
+  std::vector<double> z;                   //!< z-faces, nx x (ny + 1) at j nx + i (j = 1 .. ny - 1 set)
+  //! Per side, per boundary face along it: the wall's k_cell (empty: no wall faces, the axis).
+  std::array<std::vector<double>, 4> wall;
+  Eigen::VectorXd b;                       //!< per cell: -sum of the walls' k_wall
+  std::vector<SwirlWallTerm> walls;        //!< per row west and east, then per column south and north
+};
+
+//! The faces of `p` (mu, mu_x, mu_y, wall_w, wall_mu; source unused) into `f`, its storage
+//! reused. Throws std::invalid_argument for inconsistent sizes or mu not > 0.
+void swirl_faces(const SwirlProblem2D& p, SwirlFaces& f);
 
 //! The assembled viscous operator: A w = b is the torque balance without sources.
 struct SwirlOperator {

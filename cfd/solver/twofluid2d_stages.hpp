@@ -126,7 +126,7 @@ struct TwoFluidCache {
   // face viscosities go into sp.mu_x, sp.mu_y)
   std::vector<double> qx, qy;
   SwirlProblem2D sp, gp;
-  SwirlOperator os, og;
+  SwirlFaces fs, fg;  // the swirl's viscous faces: solids, gas
   Eigen::VectorXd b, w, w_last, rhs, pc, eb, th;  // (w_last: the swirl's x^n, the second first guess)
   struct Phase {
     MomentumProblem2D mp;
