@@ -12,7 +12,7 @@ add_library(hsgsim_cfd
   models/wall/wall.cpp
   models/rheology/rheology.cpp models/rheology/kinetic.cpp models/rheology/mu_i.cpp models/rheology/mu_i_kinetic.cpp
   models/closures.cpp
-  solver/newton.cpp solver/linear.cpp solver/energy2d.cpp solver/swirl2d.cpp solver/momentum2d.cpp solver/transport2d.cpp solver/twofluid2d.cpp
+  solver/newton.cpp solver/linear.cpp solver/ldlt.cpp solver/energy2d.cpp solver/swirl2d.cpp solver/momentum2d.cpp solver/transport2d.cpp solver/twofluid2d.cpp
   solver/twofluid2d_alpha.cpp solver/twofluid2d_closures.cpp solver/twofluid2d_swirl.cpp solver/twofluid2d_momentum.cpp
   solver/twofluid2d_pressure.cpp solver/twofluid2d_energy.cpp solver/twofluid2d_checks.cpp solver/struct_poisson.cpp solver/amg.cpp solver/struct_mg.cpp
   scenes/couette.cpp scenes/inclined_plane.cpp scenes/uniform.cpp scenes/transient.cpp scenes/disc_impeller.cpp)

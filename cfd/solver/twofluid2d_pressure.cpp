@@ -40,17 +40,10 @@ double face_alpha(const Geo& G, const std::vector<double>& a, int dir, int i, in
 }  // namespace
 
 void CellSystem::factorize_ldlt(const SparsityCache& pattern, const StepContext& C, const char* what) {
-  const RowMatrix& Ar = pattern.matrix();
+  const RowMatrix& A = pattern.matrix();
   // one pattern: the ordering and symbolic factorisation are computed once
-  if (pattern.rebuilt() || matrix.nonZeros() != Ar.nonZeros() || !analysed) {
-    matrix = Ar;
-    ldlt.analyzePattern(matrix);
-    analysed = true;
-  } else {
-    std::copy(Ar.valuePtr(), Ar.valuePtr() + Ar.nonZeros(), matrix.valuePtr());  // symmetric: row- and column-major arrays agree
-  }
-  ldlt.factorize(matrix);
-  if (ldlt.info() != Eigen::Success) throw TwoFluidFailure(fmt::format("{}: singular system at t = {} s", what, C.o.time + C.dt));
+  if (pattern.rebuilt() || !ldlt.analysed(A)) ldlt.analyse(A);
+  if (!ldlt.factorize(A)) throw TwoFluidFailure(fmt::format("{}: singular system at t = {} s", what, C.o.time + C.dt));
 }
 
 void CellSystem::factorize(const SparsityCache& pattern, const StepContext& C, const char* what) {
@@ -72,7 +65,6 @@ int CellSystem::solve(const SparsityCache& pattern, const Eigen::VectorXd& b, Ei
       // within this machine's noise of that (docs/cfd.md)
       mg->reuse_limit = 1;
     }
-    if (pattern.rebuilt()) analysed = false;  // a fallback later must analyse this pattern
     mg->tolerance = tolerance;
     const bool solved = mg->solve(Ar, b, x);
     iterations = mg->iterations();
@@ -81,7 +73,7 @@ int CellSystem::solve(const SparsityCache& pattern, const Eigen::VectorXd& b, Ei
   }
   if (!factorized_) factorize_ldlt(pattern, C, what);
   factorized_ = false;
-  x = ldlt.solve(b);
+  ldlt.solve(b, x);
   return iterations;
 }
 

@@ -12,12 +12,8 @@
 #include <memory>
 #include <vector>
 
-#include <iostream>  // (Eigen's MetisSupport writes to std::cerr without including it)
-
-#include <Eigen/MetisSupport>
-#include <Eigen/SparseCholesky>
-
 #include "cfd/solver/energy2d.hpp"
+#include "cfd/solver/ldlt.hpp"
 #include "cfd/solver/linear.hpp"
 #include "cfd/solver/struct_poisson.hpp"
 #include "cfd/solver/momentum2d.hpp"
@@ -77,16 +73,14 @@ inline void add_link(SparsityCache& sink, int P, int N, double c) {
 
 // A symmetric positive definite system on the cells' 5-point stencil (the pressure
 // correction; the implicit solids pressure of the alpha update), solved by the spec's
-// pressure_solver: the sparse LDLT (its ordering and symbolic factorisation once a pattern) or
-// hypre's PFMG-CG (StructPoisson, a hierarchy for every solve), whose solve that misses its
-// tolerance is redone by the LDLT and counted in the report's direct_solves
-// (twofluid2d_pressure.cpp). The LDLT orders the unknowns by METIS' nested dissection: on a
-// 5-point graph of n x 2n cells its factorisation took 0.93x / 0.70x / 0.62x the time of Eigen's
-// default (AMD) at 2k / 8k / 32k cells; the disc impeller's step 0.99x / 0.94x / 0.95x (2026-12-23).
+// pressure_solver: the sparse LDLT (cfd::SparseLdlt: METIS' nested dissection, its symbolic
+// part once a pattern) or hypre's PFMG-CG (StructPoisson, a hierarchy for every solve), whose
+// solve that misses its tolerance is redone by the LDLT and counted in the report's
+// direct_solves (twofluid2d_pressure.cpp). The nested dissection: on a 5-point graph of n x 2n
+// cells Eigen's LDLT with it took 0.93x / 0.70x / 0.62x the time it took with Eigen's default
+// (AMD) at 2k / 8k / 32k cells; the disc impeller's step 0.99x / 0.94x / 0.95x (2026-12-23).
 struct CellSystem {
-  Eigen::SparseMatrix<double> matrix;  // column-major, the same arrays as the pattern's (symmetric)
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::MetisOrdering<int>> ldlt;
-  bool analysed = false;  // the LDLT's symbolic part exists (a multigrid run may never need it)
+  SparseLdlt ldlt;
   std::unique_ptr<StructPoisson> mg;  // made at its first use
   // Solves pattern.matrix() x = b; x the initial guess (multigrid). Returns the multigrid's
   // iterations (0: direct); throws TwoFluidFailure (naming `what`) when the LDLT fails.

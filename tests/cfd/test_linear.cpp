@@ -1,11 +1,15 @@
 // The linear solves of the transient solver (cfd/solver/linear.hpp): ILU(0) + BiCGSTAB with the
-// sparse LU fallback, checked against exact solutions and the direct solver.
+// sparse LU fallback, checked against exact solutions and the direct solver; and the sparse
+// LDLT of the cell systems (cfd/solver/ldlt.hpp).
+#include <cmath>
 #include <limits>
 
 #include <gtest/gtest.h>
 
+#include <Eigen/SparseCholesky>
 #include <Eigen/SparseLU>
 
+#include "cfd/solver/ldlt.hpp"
 #include "cfd/solver/linear.hpp"
 #include "cfd/solver/sparsity.hpp"
 
@@ -222,6 +226,85 @@ TEST(LinearSolver, TakesTheFirstGuessWithTheSmallerResidual) {
   const Eigen::VectorXd shorter = Eigen::VectorXd::Zero(n - 1);
   ASSERT_TRUE(ls.solve(A, b, x, &shorter));
   EXPECT_FALSE(ls.used_other());
+}
+
+// The pressure correction's kind of matrix: the 5-point graph Laplacian of an m x 2m grid with
+// face coefficients over `contrast` decades (a dense bed under a dilute freeboard), cell 0
+// pinned; symmetric positive definite.
+RowMatrix graded_laplacian(int m, double contrast, double phase) {
+  std::vector<Eigen::Triplet<double>> t;
+  auto id = [m](int i, int j) { return j * m + i; };
+  auto link = [&](int a, int b, double c) {
+    t.emplace_back(a, a, c);
+    t.emplace_back(b, b, c);
+    t.emplace_back(a, b, -c);
+    t.emplace_back(b, a, -c);
+  };
+  for (int j = 0; j < 2 * m; ++j)
+    for (int i = 0; i < m; ++i) {
+      const double c = std::pow(10.0, contrast * (0.5 + 0.5 * std::sin(phase + 0.3 * i + 0.7 * j)));
+      if (i + 1 < m) link(id(i, j), id(i + 1, j), c);
+      if (j + 1 < 2 * m) link(id(i, j), id(i, j + 1), 1.3 * c);
+    }
+  t.emplace_back(0, 0, 1.0);
+  RowMatrix A(2 * m * m, 2 * m * m);
+  A.setFromTriplets(t.begin(), t.end());
+  return A;
+}
+
+// The factorisation is exact: it solves the system to rounding (against the known solution and
+// Eigen's LDLT of the same matrix), again after new values on the same pattern without a new
+// analysis; a zero pivot is reported.
+TEST(SparseLdlt, SolvesTheGradedLaplacianToRoundingAndRefactorisesOnItsPattern) {
+  for (int m : {1, 2, 24}) {
+    SparseLdlt ldlt;
+    for (double phase : {0.0, 1.0}) {
+      const RowMatrix A = graded_laplacian(m, 4.0, phase);
+      const auto n = A.rows();
+      const Eigen::VectorXd exact = Eigen::VectorXd::LinSpaced(n, -1.0, 2.0).array().sin(), b = A * exact;
+      if (phase == 0.0) ldlt.analyse(A);
+      ASSERT_TRUE(ldlt.analysed(A));
+      ASSERT_TRUE(ldlt.factorize(A));
+      Eigen::VectorXd x;
+      ldlt.solve(b, x);
+      const Eigen::SparseMatrix<double> Ac = A;
+      const Eigen::VectorXd ref = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>(Ac).solve(b);
+      // the condition number is up to ~1e7 here: the error bound is that times rounding
+      EXPECT_LT((x - exact).norm() / exact.norm(), 1e-8) << m << " " << phase;
+      EXPECT_LT((x - ref).norm() / ref.norm(), 1e-8) << m << " " << phase;
+      EXPECT_LT((A * x - b).norm() / b.norm(), 1e-13) << m << " " << phase;
+    }
+    if (m == 24) EXPECT_GT(ldlt.fill(), static_cast<std::size_t>(graded_laplacian(m, 4.0, 0.0).nonZeros()));
+  }
+  // another pattern is not the analysed one
+  SparseLdlt ldlt;
+  ldlt.analyse(graded_laplacian(8, 1.0, 0.0));
+  EXPECT_FALSE(ldlt.analysed(graded_laplacian(9, 1.0, 0.0)));
+  // a zero pivot (exactly: the unpinned Laplacian of two cells, whichever comes first) and a
+  // value that is not finite are reported
+  {
+    RowMatrix S(3, 3);
+    const std::vector<Eigen::Triplet<double>> t{{0, 0, 1.0}, {0, 1, -1.0}, {1, 0, -1.0}, {1, 1, 1.0}, {2, 2, 2.0}};
+    S.setFromTriplets(t.begin(), t.end());
+    SparseLdlt s;
+    s.analyse(S);
+    EXPECT_FALSE(s.factorize(S));
+    S.coeffRef(2, 2) = std::numeric_limits<double>::quiet_NaN();
+    S.coeffRef(1, 1) = 2.0;
+    EXPECT_FALSE(s.factorize(S));
+  }
+  RowMatrix A = graded_laplacian(8, 1.0, 0.0);
+  A.coeffRef(0, 0) = std::numeric_limits<double>::infinity();
+  ldlt.analyse(A);
+  EXPECT_FALSE(ldlt.factorize(A));
+  // and the pinned one factorises again afterwards
+  const RowMatrix B = graded_laplacian(8, 1.0, 0.0);
+  ASSERT_TRUE(ldlt.analysed(B));
+  ASSERT_TRUE(ldlt.factorize(B));
+  const Eigen::VectorXd exact = Eigen::VectorXd::Ones(B.rows());
+  Eigen::VectorXd x;
+  ldlt.solve(B * exact, x);
+  EXPECT_LT((x - exact).norm() / exact.norm(), 1e-10);
 }
 
 }  // namespace
