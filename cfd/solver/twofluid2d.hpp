@@ -129,7 +129,7 @@ struct TwoFluidSpec {
   //! (docs/cfd.md); it keeps the last step's fields in the state (prev_*, which the checkpoint
   //! carries). false: x^n (kept for comparison).
   bool extrapolate_guess = true;
-  //! The pressure correction's linear solver: direct (Eigen's sparse LDLT, symbolic part once) or
+  //! The pressure correction's linear solver: direct (cfd::SparseLdlt, METIS-ordered, symbolic part once) or
   //! multigrid (hypre's PFMG-preconditioned CG, cfd/solver/struct_poisson.hpp; needs a build
   //! with hypre), to a relative residual of pressure_tolerance.
   PressureSolver pressure_solver = PressureSolver::direct;

@@ -79,6 +79,7 @@ inline void add_link(SparsityCache& sink, int P, int N, double c) {
 // direct_solves (twofluid2d_pressure.cpp). The nested dissection: on a 5-point graph of n x 2n
 // cells Eigen's LDLT with it took 0.93x / 0.70x / 0.62x the time it took with Eigen's default
 // (AMD) at 2k / 8k / 32k cells; the disc impeller's step 0.99x / 0.94x / 0.95x (2026-12-23).
+// SparseLdlt's factorisation then took 0.72x / 0.80x / 0.89x Eigen's (2026-12-24).
 struct CellSystem {
   SparseLdlt ldlt;
   std::unique_ptr<StructPoisson> mg;  // made at its first use
