@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>  // (Eigen's MetisSupport reports METIS' errors on std::cerr)
+#include <stdexcept>
 
 #include <Eigen/MetisSupport>
+#include <fmt/format.h>
 
 namespace hsgsim::cfd {
 
@@ -27,7 +29,11 @@ void SparseLdlt::analyse(const Eigen::SparseMatrix<double, Eigen::RowMajor>& A) 
     Eigen::MetisOrdering<int> order;
     order(S, inverse);
     perm_.resize(un);
-    for (std::size_t i = 0; i < un; ++i) perm_[static_cast<std::size_t>(inverse.indices()[static_cast<Eigen::Index>(i)])] = static_cast<int>(i);
+    if (inverse.size() != n_) {  // METIS failed (Eigen leaves the permutation empty): no ordering, as Eigen does
+      for (std::size_t i = 0; i < un; ++i) perm_[i] = static_cast<int>(i);
+    } else {
+      for (std::size_t i = 0; i < un; ++i) perm_[static_cast<std::size_t>(inverse.indices()[static_cast<Eigen::Index>(i)])] = static_cast<int>(i);
+    }
   }
   // the ordered upper triangle by columns (a counting sort), each entry's place in A's values
   col_begin_.assign(un + 1, 0);
@@ -121,21 +127,23 @@ bool SparseLdlt::factorize(const Eigen::SparseMatrix<double, Eigen::RowMajor>& A
       d -= l * yi;
       lx[s] = l;
     }
-    if (d == 0.0 || !std::isfinite(d)) {
-      std::fill(y_.begin(), y_.end(), 0.0);
-      return false;
-    }
+    if (d == 0.0 || !std::isfinite(d)) return false;  // (y is all zero again: the row cleared what it touched)
     inv_d_[static_cast<std::size_t>(k)] = 1.0 / d;
   }
   return true;
 }
 
 void SparseLdlt::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const {
+  if (b.size() != n_) throw std::invalid_argument(fmt::format("LDLT: a right side of {} for {} unknowns", b.size(), n_));
+  const Eigen::VectorXd* in = &b;
+  Eigen::VectorXd copy;
+  if (&x == &b) in = &(copy = b);  // (x may be b: resized below)
+  x.resize(n_);
   const int* lp = lp_.data();
   const int* li = li_.data();
   const double* lx = lx_.data();
   double* y = y_.data();
-  for (int i = 0; i < n_; ++i) y[perm_[static_cast<std::size_t>(i)]] = b(i);
+  for (int i = 0; i < n_; ++i) y[perm_[static_cast<std::size_t>(i)]] = (*in)(i);
   for (int j = 0; j < n_; ++j) {  // L z = y, then D
     const double v = y[j];
     for (int p = lp[j]; p < lp[j + 1]; ++p) y[li[p]] -= lx[p] * v;
@@ -146,7 +154,6 @@ void SparseLdlt::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const {
     for (int p = lp[j]; p < lp[j + 1]; ++p) s -= lx[p] * y[li[p]];
     y[j] = s;
   }
-  x.resize(n_);
   for (int i = 0; i < n_; ++i) x(i) = y[perm_[static_cast<std::size_t>(i)]];
   std::fill(y_.begin(), y_.end(), 0.0);  // (factorize's work row starts from zero)
 }

@@ -22,15 +22,17 @@ namespace hsgsim::cfd {
 
 class SparseLdlt {
  public:
-  //! The pattern of A (square, compressed, its pattern symmetric: row- and column-major arrays
-  //! then agree; only the entries of one triangle are read).
+  //! The pattern of A (square, compressed, at least one row, its pattern symmetric: row- and
+  //! column-major arrays then agree). The values must be symmetric too: the factorisation reads
+  //! the upper triangle of the ordered matrix, which in A's own numbering is entries of both.
   void analyse(const Eigen::SparseMatrix<double, Eigen::RowMajor>& A);
   //! Whether analyse() saw A's pattern (the same sizes and index arrays).
   [[nodiscard]] bool analysed(const Eigen::SparseMatrix<double, Eigen::RowMajor>& A) const;
   //! Factorises the matrix of the analysed pattern with A's values. False when a pivot is zero
   //! or not finite (the factors are then unusable).
   bool factorize(const Eigen::SparseMatrix<double, Eigen::RowMajor>& A);
-  //! x = A^{-1} b with the last factorisation (x may be b).
+  //! x = A^{-1} b with the last factorisation (x may be b; b of the analysed size, or
+  //! std::invalid_argument). Not for two threads at once: it works in the object's own vector.
   void solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const;
   //! The entries of L below its diagonal (the fill: its memory and work).
   [[nodiscard]] std::size_t fill() const { return li_.size(); }

@@ -228,7 +228,7 @@ class Operator {
 
   // The matrix rows and right side (A x = b): the residual's formulas, each term added to
   // the row being built with its factor (no temporaries).
-  // sink(row, column, value) takes each term (repeats summed by the receiver).
+  // sink(row, column, value) takes each entry of a row once, the row's columns ascending (Lin).
   template <class Sink> void linear_rows(Sink&& sink, Eigen::VectorXd& b) const {
     const auto& xf = g_.x_edges();
     const auto& yf = g_.y_edges();

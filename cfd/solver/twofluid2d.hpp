@@ -15,7 +15,7 @@
 //!  2. closures (twofluid2d_closures.cpp) at (alpha_s, Theta, shear) of the cells (cfd::Closures,
 //!     the same as the 1D scenes), the drag, and the wall viscosities of each wall face.
 //!  3. swirl (twofluid2d_swirl.cpp): both phases in one sparse solve, angular momentum form (so the Coriolis term is
-//!     exact), implicit viscous (cfd::swirl_viscous), implicit drag, implicit upwind convection;
+//!     exact), implicit viscous (cfd::swirl_faces), implicit drag, implicit upwind convection;
 //!     the torque of each side and the slip of a torque-fitted wall.
 //!  4. in-plane momentum predictor (twofluid2d_momentum.cpp) of each phase (cfd::assemble_momentum: full stress tensor,
 //!     hoop stress, centrifugal term from the new swirl), implicit viscous and own drag,

@@ -42,7 +42,7 @@ double face_alpha(const Geo& G, const std::vector<double>& a, int dir, int i, in
 void CellSystem::factorize_ldlt(const SparsityCache& pattern, const StepContext& C, const char* what) {
   const RowMatrix& A = pattern.matrix();
   // one pattern: the ordering and symbolic factorisation are computed once
-  if (pattern.rebuilt() || !ldlt.analysed(A)) ldlt.analyse(A);
+  if (!ldlt.analysed(A)) ldlt.analyse(A);
   if (!ldlt.factorize(A)) throw TwoFluidFailure(fmt::format("{}: singular system at t = {} s", what, C.o.time + C.dt));
 }
 

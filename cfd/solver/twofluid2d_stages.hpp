@@ -24,7 +24,6 @@
 
 namespace hsgsim::cfd::detail {
 
-using Triplets = SparsityCache::Triplets;
 struct StepContext;
 
 // Index helpers of the staggered grid.

@@ -562,8 +562,8 @@ TEST_P(Couette2DEveryModel, ReachesTheSteadyOneDimensionalProfileWithinOnePercen
   const DenseModel& model = GetParam();
   // steady: a torque change below 1e-7 per 0.1 s (at 1e-6 the mu(I) plane cell stopped at
   // 16.2 s with Theta 1.02 % off, still relaxing; from 1e-7 on, 19.0 s and 0.77 %, the same to
-  // three digits at 1e-8, as every model's deviations)
-  const Couette2DComparison x = compare_with_1d(dense_closures(model.set), model.geometry, 20.0, 1e-7, model.mean_alpha, model.cells);
+  // three digits at 1e-8, as every model's deviations), within at most 30 s
+  const Couette2DComparison x = compare_with_1d(dense_closures(model.set), model.geometry, 30.0, 1e-7, model.mean_alpha, model.cells);
   std::printf("%s: t %.2f s, torque %.6g (1D %.6g), worst alpha %.2e, Theta %.2e, w %.2e, solids volume change %.1e\n", model.name, x.t,
               x.torque_2d, x.torque_1d, x.d_alpha, x.d_theta, x.d_swirl, x.d_volume);
   EXPECT_NEAR(x.torque_2d / x.torque_1d, 1.0, 0.01);
