@@ -103,8 +103,8 @@ bool Ilu0::factorize(const RowMatrix& A) {
   }
   // U's rows scaled by 1 / U's diagonal, for the back substitution (after the elimination,
   // which reads U as it is)
-  for (Eigen::Index i = 0; i < n_; ++i)
-    for (int p = diag_[static_cast<std::size_t>(i)] + 1; p < outer_[static_cast<std::size_t>(i) + 1]; ++p) val[p] *= inv_diag_[static_cast<std::size_t>(i)];
+  for (int i = 0; i < static_cast<int>(n_); ++i)
+    for (int p = diag_[static_cast<std::size_t>(i)] + 1; p < outer[i + 1]; ++p) val[p] *= inv[i];
   return true;
 }
 

@@ -10,12 +10,6 @@ namespace hsgsim::cfd {
 
 double swirl_lever(const Grid2D& g, int i) { return g.geometry() == Geometry2D::axisymmetric ? g.xc(i) : 1.0; }
 
-SwirlOperator swirl_viscous(const SwirlProblem2D& p, int offset) {
-  SwirlOperator op;
-  swirl_viscous(p, offset, op, false);
-  return op;
-}
-
 void swirl_faces(const SwirlProblem2D& p, SwirlFaces& f) {
   if (!p.grid || !p.wall_w) throw std::invalid_argument("swirl: grid and wall_w are required");
   const Grid2D& g = *p.grid;
@@ -107,15 +101,15 @@ void swirl_faces(const SwirlProblem2D& p, SwirlFaces& f) {
   }
 }
 
-void swirl_viscous(const SwirlProblem2D& p, int offset, SwirlOperator& op, bool append) {
+SwirlOperator swirl_viscous(const SwirlProblem2D& p) {
   SwirlFaces f;
   swirl_faces(p, f);
   const Grid2D& g = *p.grid;
   const int nx = g.nx(), ny = g.ny();
+  SwirlOperator op;
   auto& T = op.triplets;
-  if (!append) T.clear();
-  T.reserve(T.size() + static_cast<std::size_t>(5 * g.cells()));
-  auto add = [&](int r, int c, double v) { T.emplace_back(r + offset, c + offset, v); };
+  T.reserve(static_cast<std::size_t>(5 * g.cells()));
+  auto add = [&](int r, int c, double v) { T.emplace_back(r, c, v); };
   // each cell's row: sum of face torques (as coefficients of w) = b
   for (int j = 0; j < ny; ++j) {
     for (int i = 1; i < nx; ++i) {
@@ -143,6 +137,7 @@ void swirl_viscous(const SwirlProblem2D& p, int offset, SwirlOperator& op, bool 
   }
   op.b = std::move(f.b);
   op.walls = std::move(f.walls);
+  return op;
 }
 
 SwirlSolution solve_swirl(const SwirlProblem2D& p) {

@@ -73,17 +73,14 @@ void swirl_faces(const SwirlProblem2D& p, SwirlFaces& f);
 
 //! The assembled viscous operator: A w = b is the torque balance without sources.
 struct SwirlOperator {
-  std::vector<Eigen::Triplet<double>> triplets;  //!< rows and columns shifted by `offset`
-  Eigen::VectorXd b;                             //!< per cell (unshifted)
-  std::vector<SwirlWallTerm> walls;              //!< cells unshifted
+  std::vector<Eigen::Triplet<double>> triplets;
+  Eigen::VectorXd b;                 //!< per cell
+  std::vector<SwirlWallTerm> walls;
 };
 
-//! The operator of `p` (mu, wall_w, wall_mu; source unused), rows and columns at offset.
+//! The operator of `p` (mu, mu_x, mu_y, wall_w, wall_mu; source unused), from swirl_faces.
 //! Throws std::invalid_argument for inconsistent sizes or mu not > 0.
-[[nodiscard]] SwirlOperator swirl_viscous(const SwirlProblem2D& p, int offset = 0);
-//! The same into `op`, its storage reused (the transient solver's steps); append: the
-//! triplets are added after those already in op.triplets (b and walls are replaced).
-void swirl_viscous(const SwirlProblem2D& p, int offset, SwirlOperator& op, bool append);
+[[nodiscard]] SwirlOperator swirl_viscous(const SwirlProblem2D& p);
 
 //! The lever arm of a cell's torque row: r_c (axisymmetric) or 1 (Cartesian).
 [[nodiscard]] double swirl_lever(const Grid2D& g, int i);

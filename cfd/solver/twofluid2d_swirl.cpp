@@ -58,6 +58,7 @@ void solve_swirl(StepContext& C) {
       const bool gas = ph == 1;
       const SwirlFaces& f = gas ? fg : fs;
       const std::vector<double>& F = gas ? Fg : Fs;
+      const std::vector<double>&w0 = gas ? o.wg : o.ws, &w_prev = gas ? o.prev_wg : o.prev_ws;
       const double rho = gas ? rg : rs;
       const int o_ = ph * n;  // this phase's rows and columns
       for (int j = 0; j < ny; ++j)
@@ -80,13 +81,12 @@ void solve_swirl(StepContext& C) {
           if (j == 0) d += f.wall[2][static_cast<std::size_t>(i)];
           if (j == ny - 1) d += f.wall[3][static_cast<std::size_t>(i)];
           const double frac1 = gas ? 1.0 - a1[uc] : a1[uc] + eps, frac0 = gas ? 1.0 - o.alpha[uc] : o.alpha[uc] + eps;
-          const std::vector<double>& w0 = gas ? o.wg : o.ws;
           d += -lev * V * rho * frac1 / dt;
           double bc = f.b(c) - lev * V * rho * frac0 * w0[uc] / dt;
           if (bdf2) {  // the BDF2 inertia minus the Euler one (non-conservative form at alpha^{n+1})
             const double e = lev * V * rho * frac1 / dt;
             d += -e * (a0 - 1.0);
-            bc += e * ((a1c + 1.0) * w0[uc] + a2 * (gas ? o.prev_wg : o.prev_ws)[uc]);
+            bc += e * ((a1c + 1.0) * w0[uc] + a2 * w_prev[uc]);
           }
           const double kd = lev * V * K[uc];
           d += -kd;
